@@ -1,0 +1,3 @@
+//! Relative element sets.
+
+pub mod oe_diff;

@@ -1,0 +1,5 @@
+#![doc = include_str!("../README.md")]
+
+pub mod astro;
+pub mod plot;
+pub mod script;
