@@ -1,1 +1,154 @@
-fn main() {}
+//! `relmo`: run, evaluate, check and document relative-motion scripts, or open the REPL.
+
+mod repl;
+
+use clap::{Parser, Subcommand};
+use relmo::script::checks::table;
+use relmo::script::{Relmo, Settings};
+use rhai::Scope;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// relmo: a scripting engine for spacecraft relative-motion analysis.
+///
+/// With no command, opens the interactive REPL. Scripts are rhai (`.rhai`) files; plots are
+/// written as SVG into the output folder.
+#[derive(Parser, Debug)]
+#[command(name = "relmo", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a script; print its check table; exit 1 on an error or a failed check.
+    Run {
+        /// The script (.rhai).
+        file: PathBuf,
+        /// Folder for plots (created on demand).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Operation limit (stops runaway loops).
+        #[arg(long, value_name = "N")]
+        max_ops: Option<u64>,
+    },
+    /// Evaluate one snippet and print its value.
+    Eval {
+        /// The code, e.g. 'deg(180)'.
+        code: String,
+        /// Folder for plots (created on demand).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Operation limit.
+        #[arg(long, value_name = "N")]
+        max_ops: Option<u64>,
+    },
+    /// Parse a script only and report syntax errors.
+    Check {
+        /// The script (.rhai).
+        file: PathBuf,
+    },
+    /// List every registered function with its signature and doc comment.
+    Doc {
+        /// Only functions whose name contains this text.
+        filter: Option<String>,
+    },
+    /// Open the interactive REPL (the default with no command).
+    Repl {
+        /// Folder for plots (created on demand).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+}
+
+fn settings(out: PathBuf, max_ops: Option<u64>) -> Settings {
+    let mut s = Settings { out_dir: out, ..Settings::default() };
+    if let Some(n) = max_ops {
+        s.max_operations = n;
+    }
+    s
+}
+
+fn main() -> ExitCode {
+    // Panics inside bindings are caught and reported as positioned internal errors; keep
+    // the default hook's backtrace noise out of the user's terminal unless asked for.
+    if std::env::var_os("RELMO_DEBUG").is_none() {
+        std::panic::set_hook(Box::new(|_| {}));
+    }
+    let cli = Cli::parse();
+    match cli.command {
+        None => repl::run(Relmo::new(Settings::default())),
+        Some(Command::Repl { out }) => repl::run(Relmo::new(settings(out, None))),
+        Some(Command::Run { file, out, max_ops }) => {
+            let relmo = Relmo::new(settings(out, max_ops));
+            if let Err(e) = Relmo::read(&file) {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+            let result = relmo.run_file(&file);
+            let checks = relmo.checks();
+            if !checks.is_empty() {
+                println!("\n{}", table(&checks));
+            }
+            match result {
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+                Ok(_) if checks.iter().any(|c| !c.ok()) => {
+                    eprintln!(
+                        "error: {} check(s) failed",
+                        checks.iter().filter(|c| !c.ok()).count()
+                    );
+                    ExitCode::from(1)
+                }
+                Ok(_) => ExitCode::SUCCESS,
+            }
+        }
+        Some(Command::Eval { code, out, max_ops }) => {
+            let relmo = Relmo::new(settings(out, max_ops));
+            match relmo.eval("<eval>", &mut Scope::new(), &code) {
+                Ok(v) => {
+                    let text = relmo.show(&v);
+                    if !text.is_empty() {
+                        println!("{text}");
+                    }
+                    if relmo.checks().iter().any(|c| !c.ok()) {
+                        return ExitCode::from(1);
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Some(Command::Check { file }) => {
+            let relmo = Relmo::new(Settings::default());
+            let text = match Relmo::read(&file) {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            match relmo.compile(&file.display().to_string(), &text) {
+                Ok(_) => {
+                    println!("{}: syntax ok", file.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Some(Command::Doc { filter }) => {
+            let relmo = Relmo::new(Settings::default());
+            print!("{}", relmo.doc(filter.as_deref()));
+            ExitCode::SUCCESS
+        }
+    }
+}

@@ -21,7 +21,7 @@ pub const EARTH: Body =
 
 /// The Moon. mu: DE430 GM (4902.800066 km^3/s^2); R: IAU mean radius 1737.4 km;
 /// J2: GRAIL GL0660B unnormalised C20 (2.0330e-4).
-pub const MOON: Body = Body { name: "moon", mu: 4902.800_066, radius: 1737.4, j2: 2.033_0e-4 };
+pub const MOON: Body = Body { name: "moon", mu: 4_902.800_066, radius: 1737.4, j2: 2.033e-4 };
 
 /// Every body a script can name.
 pub const BODIES: &[Body] = &[EARTH, MOON];

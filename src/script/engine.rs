@@ -1,0 +1,278 @@
+//! The one engine builder: every type and function is registered here, with the sandbox
+//! limits, the stdlib resolver and the prelude.
+
+use super::args::finite;
+use super::checks::{self, CheckRow};
+use super::errors::{runtime_error, ScriptError, SourceMap};
+use super::resolver::{Resolver, STDLIB};
+use rhai::{Dynamic, Engine, Module, Scope, AST};
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// How an engine is built.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// Operation limit of one evaluation (a runaway `loop {}` stops here).
+    pub max_operations: u64,
+    /// Folder that plots are written into (created on demand).
+    pub out_dir: PathBuf,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings { max_operations: 500_000_000, out_dir: PathBuf::from("out") }
+    }
+}
+
+/// State shared by the bindings of one engine.
+#[derive(Debug, Default)]
+pub struct Session {
+    /// Plot folder.
+    pub out_dir: RefCell<PathBuf>,
+    /// Checks recorded so far.
+    pub checks: RefCell<Vec<CheckRow>>,
+}
+
+/// The relmo scripting engine: a configured rhai `Engine` plus its session state.
+pub struct Relmo {
+    /// The rhai engine (all types and functions registered).
+    pub engine: Engine,
+    /// State shared with the bindings.
+    pub session: Rc<Session>,
+    /// Set from a Ctrl-C handler to stop the running evaluation.
+    pub interrupt: Arc<AtomicBool>,
+    script_dir: Rc<RefCell<Option<PathBuf>>>,
+    sources: Rc<RefCell<SourceMap>>,
+    show_ast: AST,
+}
+
+impl Relmo {
+    /// Build the engine with all relmo types, functions, limits, resolver and prelude.
+    pub fn new(settings: Settings) -> Self {
+        let mut engine = Engine::new();
+        engine
+            .set_max_operations(settings.max_operations)
+            .set_max_call_levels(64)
+            .set_max_expr_depths(128, 64)
+            .set_max_string_size(16 * 1024 * 1024)
+            .set_max_array_size(10_000_000)
+            .set_max_map_size(1_000_000)
+            .set_max_modules(256);
+
+        let interrupt = Arc::new(AtomicBool::new(false));
+        let flag = interrupt.clone();
+        engine.on_progress(move |_| {
+            if flag.swap(false, Ordering::SeqCst) {
+                Some(Dynamic::from("interrupted"))
+            } else {
+                None
+            }
+        });
+
+        let script_dir = Rc::new(RefCell::new(None));
+        let sources = Rc::new(RefCell::new(SourceMap::default()));
+        engine.set_module_resolver(Resolver::new(script_dir.clone(), sources.clone()));
+
+        let session = Rc::new(Session {
+            out_dir: RefCell::new(settings.out_dir.clone()),
+            checks: RefCell::new(Vec::new()),
+        });
+        register_all(&mut engine, &session);
+
+        // The prelude's functions are global: available without `import` everywhere.
+        let prelude_src = STDLIB.iter().find(|(n, _)| *n == "prelude").map_or("", |(_, t)| t);
+        if let Ok(ast) = engine.compile(prelude_src) {
+            if let Ok(module) = Module::eval_ast_as_new(Scope::new(), &ast, &engine) {
+                engine.register_global_module(module.into());
+            }
+        }
+        let show_ast = engine.compile("fn __relmo_show(x) { x.to_string() }").unwrap_or_default();
+        Relmo { engine, session, interrupt, script_dir, sources, show_ast }
+    }
+
+    fn set_script(&self, label: &str, text: &str, dir: Option<PathBuf>) {
+        self.sources.borrow_mut().insert(label, text);
+        *self.script_dir.borrow_mut() = dir;
+    }
+
+    /// Parse `text` as file `label`, or say where the syntax is wrong.
+    pub fn compile(&self, label: &str, text: &str) -> Result<AST, ScriptError> {
+        self.sources.borrow_mut().insert(label, text);
+        let mut ast = self
+            .engine
+            .compile(text)
+            .map_err(|e| ScriptError::from_parse(label, &e, &self.sources.borrow()))?;
+        ast.set_source(label);
+        Ok(ast)
+    }
+
+    /// Read a script file (a missing file is a plain error).
+    pub fn read(path: &Path) -> Result<String, ScriptError> {
+        std::fs::read_to_string(path).map_err(|e| {
+            ScriptError::plain(&path.display().to_string(), format!("cannot read script: {e}"))
+        })
+    }
+
+    /// Run a script file; its imports resolve next to it.
+    pub fn run_file(&self, path: &Path) -> Result<Dynamic, ScriptError> {
+        let label = path.display().to_string();
+        let text = Self::read(path)?;
+        let dir = path.parent().map(Path::to_path_buf);
+        self.set_script(&label, &text, dir);
+        let ast = self.compile(&label, &text)?;
+        let mut scope = Scope::new();
+        self.eval_ast(&label, &mut scope, &ast)
+    }
+
+    /// Evaluate an AST in `scope`, mapping errors to positioned messages.
+    pub fn eval_ast(
+        &self,
+        label: &str,
+        scope: &mut Scope,
+        ast: &AST,
+    ) -> Result<Dynamic, ScriptError> {
+        self.interrupt.store(false, Ordering::SeqCst);
+        self.engine
+            .eval_ast_with_scope::<Dynamic>(scope, ast)
+            .map_err(|e| ScriptError::from_eval(label, &e, &self.sources.borrow()))
+    }
+
+    /// Evaluate a snippet (`relmo eval`, a REPL line) in `scope`; imports resolve in the
+    /// current directory.
+    pub fn eval(&self, label: &str, scope: &mut Scope, code: &str) -> Result<Dynamic, ScriptError> {
+        self.set_script(label, code, None);
+        let ast = self.compile(label, code)?;
+        self.eval_ast(label, scope, &ast)
+    }
+
+    /// Point file-relative imports at `dir` (the REPL's `:load`).
+    pub fn set_script_dir(&self, dir: Option<PathBuf>) {
+        *self.script_dir.borrow_mut() = dir;
+    }
+
+    /// Remember a source text for error messages.
+    pub fn add_source(&self, label: &str, text: &str) {
+        self.sources.borrow_mut().insert(label, text);
+    }
+
+    /// A value as the user should see it: its `to_string`.
+    pub fn show(&self, value: &Dynamic) -> String {
+        if value.is_unit() {
+            return String::new();
+        }
+        self.engine
+            .call_fn::<String>(&mut Scope::new(), &self.show_ast, "__relmo_show", (value.clone(),))
+            .unwrap_or_else(|_| value.to_string())
+    }
+
+    /// The checks recorded so far.
+    pub fn checks(&self) -> Vec<CheckRow> {
+        self.session.checks.borrow().clone()
+    }
+
+    /// Every registered function (not rhai's standard packages) as (name, signature, doc).
+    pub fn functions(&self) -> Vec<FunctionDoc> {
+        let json = self.engine.gen_fn_metadata_to_json(false).unwrap_or_default();
+        let value: serde_json::Value = serde_json::from_str(&json).unwrap_or_default();
+        let mut out: Vec<FunctionDoc> = value["functions"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|f| {
+                let name = f["name"].as_str()?.to_string();
+                // Operators and indexers are documented with their types, not listed.
+                if !is_identifier(&name) || name.starts_with("__") {
+                    return None;
+                }
+                let signature = f["signature"].as_str()?.to_string();
+                let doc = f["docComments"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|c| c.as_str())
+                    .flat_map(|c| c.lines())
+                    .map(|l| {
+                        l.trim_start_matches("///")
+                            .trim_start_matches("/**")
+                            .trim_end_matches("*/")
+                            .trim()
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n");
+                Some(FunctionDoc { name, signature, doc })
+            })
+            .collect();
+        out.sort_by(|a, b| a.name.cmp(&b.name).then(a.signature.cmp(&b.signature)));
+        out.dedup_by(|a, b| a.signature == b.signature);
+        out
+    }
+
+    /// `relmo doc [FILTER]`: every function whose name contains `filter`, with its doc.
+    pub fn doc(&self, filter: Option<&str>) -> String {
+        let mut out = String::new();
+        for f in self.functions() {
+            if filter.is_some_and(|p| !f.name.contains(p)) {
+                continue;
+            }
+            out.push_str(&f.signature);
+            out.push('\n');
+            for line in f.doc.lines() {
+                out.push_str("    ");
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+        out
+    }
+}
+
+/// One documented function.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FunctionDoc {
+    /// Name.
+    pub name: String,
+    /// Signature with parameter names and types.
+    pub signature: String,
+    /// Doc comment text.
+    pub doc: String,
+}
+
+/// Register every relmo type and function. Each exposed type has its own file; add new
+/// ones here.
+fn register_all(engine: &mut Engine, session: &Rc<Session>) {
+    super::vecmat::register(engine);
+    super::units::register(engine);
+    register_checks(engine, session);
+}
+
+fn register_checks(engine: &mut Engine, session: &Rc<Session>) {
+    let s = session.clone();
+    reg!(engine, "check", ["label: string", "value: float", "expected: float", "tol: float", "bool"],
+        "Record a paper check: passes when |value - expected| <= tol. `relmo run` prints the table and exits 1 if any fails.",
+        |label: &str, value: Dynamic, expected: Dynamic, tol: Dynamic| {
+            let value = super::args::number(&value, "check: value")?;
+            let expected = finite(&expected, "check: expected")?;
+            let tol = finite(&tol, "check: tol")?;
+            if tol < 0.0 {
+                return Err(runtime_error(format!("check: tol = {tol} must be >= 0")));
+            }
+            let row = CheckRow { label: label.to_string(), paper: expected, relmo: value, tol };
+            println!("{}", row.line());
+            let ok = row.ok();
+            s.checks.borrow_mut().push(row);
+            Ok(ok)
+        });
+    let s = session.clone();
+    reg!(engine, "checks_table", ["string"], "The table of the checks recorded so far.", || {
+        Ok(checks::table(&s.checks.borrow()))
+    });
+}
+
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && chars.all(|c| c.is_alphanumeric() || c == '_')
+}

@@ -1,0 +1,42 @@
+//! Unit helpers at the script's edges. Inside relmo everything is km, s, km/s and rad.
+
+use super::args::number;
+use crate::astro::constants::DAY;
+use rhai::{Dynamic, Engine};
+
+/// Register the unit helpers. Each accepts integers or floats.
+pub fn register(engine: &mut Engine) {
+    reg!(
+        engine,
+        "deg",
+        ["degrees: float", "float"],
+        "Degrees to radians: `deg(180)` is pi.",
+        |x: Dynamic| { Ok(number(&x, "deg: degrees")?.to_radians()) }
+    );
+    reg!(engine, "rad2deg", ["radians: float", "float"], "Radians to degrees.", |x: Dynamic| {
+        Ok(number(&x, "rad2deg: radians")?.to_degrees())
+    });
+    reg!(
+        engine,
+        "days",
+        ["days: float", "float"],
+        "Days to seconds (86400 s per day).",
+        |x: Dynamic| { Ok(number(&x, "days")? * DAY) }
+    );
+    reg!(engine, "hours", ["hours: float", "float"], "Hours to seconds.", |x: Dynamic| {
+        Ok(number(&x, "hours")? * 3600.0)
+    });
+    reg!(
+        engine,
+        "mps",
+        ["metres_per_second: float", "float"],
+        "m/s to km/s: `mps(2.7)` is 0.0027.",
+        |x: Dynamic| { Ok(number(&x, "mps")? / 1000.0) }
+    );
+    reg!(engine, "to_mps", ["km_per_second: float", "float"], "km/s to m/s.", |x: Dynamic| {
+        Ok(number(&x, "to_mps")? * 1000.0)
+    });
+    reg!(engine, "to_days", ["seconds: float", "float"], "Seconds to days.", |x: Dynamic| {
+        Ok(number(&x, "to_days")? / DAY)
+    });
+}

@@ -1,0 +1,16 @@
+// relmo prelude: every function here is available in every script and REPL session
+// without `import`. Keep it small; put larger helpers in their own stdlib module.
+
+/// Clamp x into [lo, hi].
+fn clamp(x, lo, hi) {
+    if x < lo { lo } else if x > hi { hi } else { x }
+}
+
+/// n evenly spaced numbers from a to b inclusive (like numpy.linspace).
+fn linspace(a, b, n) {
+    if n < 2 { return [a * 1.0]; }
+    let out = [];
+    let step = (b - a) / (n - 1).to_float();
+    for k in 0..n { out.push(a + step * k.to_float()); }
+    out
+}
