@@ -8,6 +8,7 @@
 //! | [`frames`] | LVLH (Hill) frames of a Keplerian chief and of a CR3BP target about P2 |
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
 //! | [`elements`] | relative element sets (orbit-element differences) |
+//! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
 
 pub mod constants;
 pub mod dynamics;
@@ -16,6 +17,7 @@ pub mod error;
 pub mod frames;
 pub mod integrate;
 pub mod kepler;
+pub mod modes;
 
 pub use error::{Error, Result};
 
