@@ -1,1 +1,193 @@
-//! TODO
+//! Relative motion of a chaser about a CR3BP target in the E&B LVLH frame (Elliott & Bosanac
+//! Eq. 14-20): the nonlinear relative EOM integrated with the target (12 states), the
+//! linearised plant A(target) of Eq. 19, and the linear relative STM along the target.
+//!
+//! State layouts: 12-state = (target rotating-frame state x_t, q = (rho, rho')), q in LVLH
+//! components with rho' the derivative seen in the LVLH frame ([`Cr3bpLvlh`]);
+//! 42-state = (x_t, Phi column-major) with Phi(t, t0) the STM of q.
+
+use crate::astro::dynamics::cr3bp::Cr3bp;
+use crate::astro::dynamics::Dynamics;
+use crate::astro::frames::cr3bp_lvlh::{skew, Cr3bpLvlh};
+use crate::astro::integrate::{solve, Options, Solution};
+use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
+use nalgebra::SVector;
+
+/// 12-state: target rotating-frame state, then the LVLH relative state q.
+pub type Vec12 = SVector<f64, 12>;
+/// 42-state: target rotating-frame state, then the relative STM column-major.
+pub type Vec42 = SVector<f64, 42>;
+
+/// The E&B relative dynamics about a target governed by the CR3BP with mass ratio `mu`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cr3bpRelative {
+    /// The target's (and chaser's) dynamics.
+    pub cr3bp: Cr3bp,
+}
+
+impl Cr3bpRelative {
+    /// Relative dynamics for mass ratio `mu` (validated as in [`Cr3bp::new`]).
+    pub fn new(mu: f64) -> Result<Self> {
+        Ok(Cr3bpRelative { cr3bp: Cr3bp::new(mu)? })
+    }
+
+    /// E&B Eq. 15-16: q' = (rho', rho'') for the target state `target` (rotating frame) and
+    /// LVLH relative state `q`, with rho'' = rho-ddot - omega-dot x rho - 2 omega x rho' -
+    /// omega x (omega x rho) and rho-ddot the difference of the Eq. 3 accelerations (equal to
+    /// the difference of the barycentric Eq. 1 accelerations: the P2 terms cancel).
+    /// Does not allocate.
+    pub fn relative_derivative(&self, target: &Vec6, q: &Vec6) -> Vec6 {
+        let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, target);
+        Self::relative_derivative_in(&self.cr3bp, &f, target, q)
+    }
+
+    fn relative_derivative_in(cr3bp: &Cr3bp, f: &Cr3bpLvlh, target: &Vec6, q: &Vec6) -> Vec6 {
+        let c = f.rotation();
+        let ct = c.transpose();
+        let rho = ct * Vec3::new(q[0], q[1], q[2]);
+        let rho_p = ct * Vec3::new(q[3], q[4], q[5]);
+        let rt = Vec3::new(target[0], target[1], target[2]);
+        // E&B Eq. 16.
+        let rho_ddot = cr3bp.gravity(&(rt + rho)) - cr3bp.gravity(&rt);
+        let w = f.omega;
+        // E&B Eq. 15.
+        let rho_pp =
+            rho_ddot - f.omega_dot.cross(&rho) - 2.0 * w.cross(&rho_p) - w.cross(&w.cross(&rho));
+        let a = c * rho_pp;
+        Vec6::new(q[3], q[4], q[5], a.x, a.y, a.z)
+    }
+
+    /// The 12-state right-hand side (target, then q) for [`solve`]: autonomous, allocation-free.
+    pub fn rhs(&self, _t: f64, x: &Vec12, dx: &mut Vec12) {
+        let target = x.fixed_rows::<6>(0).into_owned();
+        let q = x.fixed_rows::<6>(6).into_owned();
+        let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, &target);
+        dx.fixed_rows_mut::<6>(0).copy_from(&self.cr3bp.derivative(0.0, &target));
+        dx.fixed_rows_mut::<6>(6).copy_from(&Self::relative_derivative_in(
+            &self.cr3bp,
+            &f,
+            &target,
+            &q,
+        ));
+    }
+
+    /// E&B Eq. 19: the plant A = dq'/dq at q = 0 for the target state `target`, in LVLH
+    /// components: [[0, I], [C (G - [omega-dot x] - [omega x]^2) C^T, -2 C [omega x] C^T]] with
+    /// G the gravity gradient at the target and C the rotating-to-LVLH rotation.
+    pub fn plant(&self, target: &Vec6) -> Mat6 {
+        let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, target);
+        Self::plant_in(&self.cr3bp, &f, target)
+    }
+
+    fn plant_in(cr3bp: &Cr3bp, f: &Cr3bpLvlh, target: &Vec6) -> Mat6 {
+        let c = f.rotation();
+        let rt = Vec3::new(target[0], target[1], target[2]);
+        let w = skew(&f.omega);
+        let a21: Mat3 =
+            c * (cr3bp.gravity_gradient(&rt) - skew(&f.omega_dot) - w * w) * c.transpose();
+        let a22: Mat3 = -2.0 * c * w * c.transpose();
+        let mut a = Mat6::zeros();
+        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&Mat3::identity());
+        a.fixed_view_mut::<3, 3>(3, 0).copy_from(&a21);
+        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&a22);
+        a
+    }
+
+    /// The 42-state right-hand side (target, then Phi column-major) of E&B Eq. 18,
+    /// Phi' = A(target) Phi. Allocation-free.
+    pub fn stm_rhs(&self, _t: f64, x: &Vec42, dx: &mut Vec42) {
+        let target = x.fixed_rows::<6>(0).into_owned();
+        let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, &target);
+        let a = Self::plant_in(&self.cr3bp, &f, &target);
+        let phi = Mat6::from_column_slice(x.fixed_rows::<36>(6).as_slice());
+        let dphi = a * phi;
+        dx.fixed_rows_mut::<6>(0).copy_from(&self.cr3bp.derivative(0.0, &target));
+        dx.fixed_rows_mut::<36>(6).copy_from_slice(dphi.as_slice());
+    }
+
+    /// Propagate the target and the chaser's LVLH state q0 (E&B Eq. 15-16, 12 states) from t0
+    /// to t1.
+    pub fn propagate(
+        &self,
+        t0: f64,
+        target0: Vec6,
+        q0: Vec6,
+        t1: f64,
+        opts: &Options,
+    ) -> Result<RelativeTrajectory> {
+        let mut x0 = Vec12::zeros();
+        x0.fixed_rows_mut::<6>(0).copy_from(&target0);
+        x0.fixed_rows_mut::<6>(6).copy_from(&q0);
+        let solution = solve(|t, x: &Vec12, dx: &mut Vec12| self.rhs(t, x, dx), t0, x0, t1, opts)?;
+        Ok(RelativeTrajectory { solution })
+    }
+
+    /// Propagate the target with the linear relative STM Phi(t, t0) of q (E&B Eq. 18,
+    /// Phi(t0) = I, 42 states) from t0 to t1.
+    pub fn propagate_stm(
+        &self,
+        t0: f64,
+        target0: Vec6,
+        t1: f64,
+        opts: &Options,
+    ) -> Result<RelativeStmTrajectory> {
+        let mut x0 = Vec42::zeros();
+        x0.fixed_rows_mut::<6>(0).copy_from(&target0);
+        x0.fixed_rows_mut::<36>(6).copy_from_slice(Mat6::identity().as_slice());
+        let solution =
+            solve(|t, x: &Vec42, dx: &mut Vec42| self.stm_rhs(t, x, dx), t0, x0, t1, opts)?;
+        Ok(RelativeStmTrajectory { solution })
+    }
+}
+
+/// A solved 12-state relative trajectory (target and LVLH relative state), dense in time.
+#[derive(Debug, Clone)]
+pub struct RelativeTrajectory {
+    /// The 12-state solution.
+    pub solution: Solution<Vec12>,
+}
+
+impl RelativeTrajectory {
+    /// Target rotating-frame state at t.
+    pub fn target_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
+    }
+    /// LVLH relative state q at t.
+    pub fn relative_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(6).into_owned())
+    }
+    /// Target state at the final time.
+    pub fn final_target(&self) -> Vec6 {
+        self.solution.final_state().fixed_rows::<6>(0).into_owned()
+    }
+    /// LVLH relative state at the final time.
+    pub fn final_relative(&self) -> Vec6 {
+        self.solution.final_state().fixed_rows::<6>(6).into_owned()
+    }
+}
+
+/// A solved target trajectory with the linear relative STM in the LVLH frame, dense in time.
+#[derive(Debug, Clone)]
+pub struct RelativeStmTrajectory {
+    /// The 42-state solution: target (6) then Phi column-major (36).
+    pub solution: Solution<Vec42>,
+}
+
+impl RelativeStmTrajectory {
+    /// Target rotating-frame state at t.
+    pub fn state_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
+    }
+    /// Relative STM Phi(t, t0) at t.
+    pub fn stm_at(&self, t: f64) -> Result<Mat6> {
+        Ok(Mat6::from_column_slice(self.solution.state_at(t)?.fixed_rows::<36>(6).as_slice()))
+    }
+    /// Target state at the final time.
+    pub fn final_state(&self) -> Vec6 {
+        self.solution.final_state().fixed_rows::<6>(0).into_owned()
+    }
+    /// Phi(t1, t0).
+    pub fn final_stm(&self) -> Mat6 {
+        Mat6::from_column_slice(self.solution.final_state().fixed_rows::<36>(6).as_slice())
+    }
+}
