@@ -71,8 +71,10 @@ impl Cr3bpLvlh {
         let r = f.r.norm();
         let h = f.h.norm();
         // h_2t below 1e-12 r |v| is rectilinear to round-off: the axes would be noise.
-        if !(r > 0.0) || !(h > 1e-12 * r * f.v.norm()) || !f.omega_dot.iter().all(|w| w.is_finite())
-        {
+        // (Written positively so that NaN fails the test.)
+        let regular =
+            r > 0.0 && h > 1e-12 * r * f.v.norm() && f.omega_dot.iter().all(|w| w.is_finite());
+        if !regular {
             return Err(Error::Singular {
                 what: "LVLH frame",
                 reason: format!(
