@@ -106,15 +106,19 @@ fn stable_halo() -> (Vec6, f64) {
 fn libration_points_zero_the_pseudo_potential_gradient() {
     // Tolerance 1e-14: the Newton on the quintic stops at |dgamma| < 1e-15 and |dU/dx / dx| <= 9
     // near L1/L2 for Earth-Moon; the rest is round-off of O(1) terms.
+    let mut worst: f64 = 0.0;
     for mu in [MU, SUN_EARTH.mu, 0.5, 1e-7] {
         let c = Cr3bp::new(mu).unwrap();
         for (k, l) in c.libration_points().unwrap().iter().enumerate() {
             let g = c.pseudo_potential_gradient(l).norm();
+            worst = worst.max(g);
             assert!(g < 1e-14, "mu = {mu}: |grad U(L{})| = {g:e}", k + 1);
         }
     }
+    println!("max |grad U(L_k)| over 4 mass ratios: {worst:e}");
     // Literature (Szebehely; Koon, Lo, Marsden & Ross), 6 printed decimals.
     let l = em().libration_points().unwrap();
+    println!("Earth-Moon L1 {:.15}, L2 {:.15}, L3 {:.15}", l[0].x, l[1].x, l[2].x);
     assert!((l[0].x - 0.836915).abs() < 1e-6, "L1 x = {}", l[0].x);
     assert!((l[1].x - 1.155682).abs() < 1e-6, "L2 x = {}", l[1].x);
     assert!((l[2].x + 1.005063).abs() < 1e-6, "L3 x = {}", l[2].x);

@@ -5,6 +5,11 @@
 //! State layouts: 12-state = (target rotating-frame state x_t, q = (rho, rho')), q in LVLH
 //! components with rho' the derivative seen in the LVLH frame ([`Cr3bpLvlh`]);
 //! 42-state = (x_t, Phi column-major) with Phi(t, t0) the STM of q.
+//!
+//! Reading of the OCR text (verified numerically, tests/cr3bp_core.rs): Eq. 17 prints
+//! q = [rho; rho], meaning q = [rho; rho'] (the LVLH-frame derivative); Eq. 18 prints
+//! [Phi] = [A][Phi], meaning Phi' = A Phi; Eq. 19's "q_t = 0" means q = 0 (the target itself).
+//! Eq. 14-16 hold as printed.
 
 use crate::astro::dynamics::cr3bp::Cr3bp;
 use crate::astro::dynamics::Dynamics;
