@@ -280,11 +280,12 @@ fn lvlh_kinematics_match_finite_differences_along_the_halo() {
     // Every E&B formula of Eq. 3 and 7-13 against differences of the previous one along the
     // integrated halo, in inertial components: v = d r_2t/dt, a (Eq. 3) = dv/dt, jerk (Eq. 12)
     // = da/dt, h-dot = dh/dt, omega (Eq. 10) from d o_k/dt = omega x o_k, omega-dot (Eq. 11)
-    // = d omega/dt. Differences of 4th order with h = 1e-3 TU (truncation ~h^4 u^(5) ~1e-12
-    // relative; states from separate flows at tolerance 1e-14, noise ~1e-14 / h).
+    // = d omega/dt. Differences of 4th order with h = 2.5e-4 TU (truncation ~h^4 u^(5): 2.6e-8
+    // near perilune at h = 1e-3, hence the smaller step; states from separate flows at
+    // tolerance 1e-14, noise ~1e-14 / h).
     let c = em();
     let (x0, t) = stable_halo();
-    let h = 1e-3;
+    let h = 2.5e-4;
     let mut worst = [0.0f64; 8];
     let mut printed_eq11_err: f64 = 0.0;
     for k in 0..16 {
@@ -365,14 +366,14 @@ fn chaser_state_round_trips_through_the_lvlh_state() {
 
 #[test]
 fn nonlinear_relative_eom_matches_two_propagated_spacecraft() {
-    // Chaser ~50 km from the target (position offset ~1.3e-4 LU) with ~1 m/s relative velocity;
+    // Chaser ~50 km from the target (position offset ~1.3e-4 LU) with ~1.4 cm/s relative velocity;
     // truth = target and chaser propagated separately in the CR3BP (tolerance 1e-14) and mapped
     // into the LVLH frame; the E&B 12-state system integrated at 1e-14 as well.
     let c = em();
     let rel = Cr3bpRelative::new(MU).unwrap();
     let (x0, t) = stable_halo();
     let lu = EARTH_MOON.lu;
-    let xc0 = x0 + Vec6::new(30.0 / lu, -25.0 / lu, 30.0 / lu, 1e-3, -5e-4, 8e-4);
+    let xc0 = x0 + Vec6::new(30.0 / lu, -25.0 / lu, 30.0 / lu, 1e-5, -5e-6, 8e-6);
     let f0 = Cr3bpLvlh::new(&c, &x0).unwrap();
     let q0 = f0.relative_state(&x0, &xc0);
     let tr = rel.propagate(0.0, x0, q0, t, &opts(1e-14)).unwrap();
@@ -394,8 +395,9 @@ fn nonlinear_relative_eom_matches_two_propagated_spacecraft() {
         assert!((tr.target_at(tb).unwrap() - xt).norm() < 1e-10);
     }
     println!("relative EOM vs differenced truth over one period: max |drho| = {worst_pos:e} km, max |drho'| = {worst_vel:e} km/s (max |rho| = {max_rho:.1} km)");
-    // ~1e-6 km: the differencing error of two states of size 1 LU (384400 km) at tolerance 1e-14.
-    assert!(worst_pos < 1e-5, "{worst_pos:e} km");
+    // Budget 1e-6 km: the differencing error of two states of size 1 LU (384400 km) at
+    // tolerance 1e-14 (4e-9 km per unit error) accumulated over one period.
+    assert!(worst_pos < 1e-6, "{worst_pos:e} km");
     assert!(max_rho > 10.0 && max_rho < 1000.0);
 }
 
