@@ -350,8 +350,8 @@ fn chaser_state_round_trips_through_the_lvlh_state() {
         let xt = flow(cr3bp_rhs(&c), 0.0, x0, t * k as f64 / 8.0, 1e-12);
         let f = Cr3bpLvlh::new(&c, &xt).unwrap();
         let xc = xt + Vec6::new(1e-4, -5e-5, 8e-5, 2e-4, 1e-4, -3e-4);
-        let q = f.relative_state(&xt, &xc);
-        worst = worst.max((f.chaser_state(&xt, &q) - xc).norm());
+        let q = f.relative_state(&xc);
+        worst = worst.max((f.chaser_state(&q) - xc).norm());
         // The linear maps agree with the affine ones and invert each other.
         assert!((f.rotating_to_lvlh() * (xc - xt) - q).norm() < 1e-15);
         assert!((f.lvlh_to_rotating() * f.rotating_to_lvlh() - Mat6::identity()).norm() < 1e-13);
@@ -375,7 +375,7 @@ fn nonlinear_relative_eom_matches_two_propagated_spacecraft() {
     let lu = EARTH_MOON.lu;
     let xc0 = x0 + Vec6::new(30.0 / lu, -25.0 / lu, 30.0 / lu, 1e-5, -5e-6, 8e-6);
     let f0 = Cr3bpLvlh::new(&c, &x0).unwrap();
-    let q0 = f0.relative_state(&x0, &xc0);
+    let q0 = f0.relative_state(&xc0);
     let tr = rel.propagate(0.0, x0, q0, t, &opts(1e-14)).unwrap();
     let mut worst_pos: f64 = 0.0;
     let mut worst_vel: f64 = 0.0;
@@ -387,7 +387,7 @@ fn nonlinear_relative_eom_matches_two_propagated_spacecraft() {
         xt = flow(cr3bp_rhs(&c), ta, xt, tb, 1e-14);
         xc = flow(cr3bp_rhs(&c), ta, xc, tb, 1e-14);
         let f = Cr3bpLvlh::new(&c, &xt).unwrap();
-        let q_truth = f.relative_state(&xt, &xc);
+        let q_truth = f.relative_state(&xc);
         let q = tr.relative_at(tb).unwrap();
         worst_pos = worst_pos.max((q - q_truth).fixed_rows::<3>(0).norm() * lu);
         worst_vel = worst_vel.max((q - q_truth).fixed_rows::<3>(3).norm() * lu / EARTH_MOON.tu);

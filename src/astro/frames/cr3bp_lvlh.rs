@@ -33,6 +33,8 @@ pub(crate) fn skew(w: &Vec3) -> Mat3 {
 /// All vectors in rotating-frame components.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cr3bpLvlh {
+    /// The target's rotating-frame state (barycentric) the frame was built from.
+    pub target: Vec6,
     /// Target position relative to P2, r_2t.
     pub r: Vec3,
     /// Inertial velocity of the target relative to P2: r_2t' + z-hat x r_2t.
@@ -128,7 +130,7 @@ impl Cr3bpLvlh {
         let omega_dot = hdot / (rn * rn) - 2.0 * r.dot(&v) * h / (rn * rn * rn * rn)
             + (v / hn - r * h.dot(&hdot) / (hn * hn * hn)) * a_h
             + r / hn * (jerk.dot(&o_h) + a.dot(&o_h_dot));
-        Cr3bpLvlh { r, v, a, jerk, h, hdot, o_r, o_theta, o_h, omega, omega_dot }
+        Cr3bpLvlh { target: *target, r, v, a, jerk, h, hdot, o_r, o_theta, o_h, omega, omega_dot }
     }
 
     /// Direction cosine matrix C from rotating to LVLH components: rows o_r, o_theta, o_h, so
@@ -155,9 +157,9 @@ impl Cr3bpLvlh {
 
     /// E&B Eq. 14 and 17: LVLH relative state q = (rho, rho') of a chaser with rotating-frame
     /// state `chaser`, for this target: rho = C (r_c - r_t), rho' = C (rho-dot - omega_{O/N} x
-    /// rho) with rho-dot = (v_c - v_t) + z-hat x rho. `target` must be the state the frame was
-    /// built from (its position and rotating velocity are read from it).
-    pub fn relative_state(&self, target: &Vec6, chaser: &Vec6) -> Vec6 {
+    /// rho) with rho-dot = (v_c - v_t) + z-hat x rho.
+    pub fn relative_state(&self, chaser: &Vec6) -> Vec6 {
+        let target = &self.target;
         let c = self.rotation();
         let rho = Vec3::new(chaser[0] - target[0], chaser[1] - target[1], chaser[2] - target[2]);
         let drho = Vec3::new(chaser[3] - target[3], chaser[4] - target[4], chaser[5] - target[5]);
@@ -169,7 +171,8 @@ impl Cr3bpLvlh {
     }
 
     /// Inverse of [`Cr3bpLvlh::relative_state`]: the chaser's rotating-frame state from q.
-    pub fn chaser_state(&self, target: &Vec6, q: &Vec6) -> Vec6 {
+    pub fn chaser_state(&self, q: &Vec6) -> Vec6 {
+        let target = &self.target;
         let ct = self.rotation().transpose();
         let rho = ct * Vec3::new(q[0], q[1], q[2]);
         let rho_p = ct * Vec3::new(q[3], q[4], q[5]);
