@@ -182,12 +182,19 @@ impl Relmo {
             .into_iter()
             .flatten()
             .filter_map(|f| {
-                let name = f["name"].as_str()?.to_string();
-                // Operators and indexers are documented with their types, not listed.
+                let raw = f["name"].as_str()?;
+                // Property getters are listed as `Type.prop -> type`; operators and indexers
+                // are documented with their types, not listed.
+                let (name, signature) = if let Some(prop) = raw.strip_prefix("get$") {
+                    let owner = f["params"][0]["type"].as_str().unwrap_or("?");
+                    let ret = f["returnType"].as_str().unwrap_or("?");
+                    (prop.to_string(), format!("{owner}.{prop} -> {ret}"))
+                } else {
+                    (raw.to_string(), f["signature"].as_str()?.to_string())
+                };
                 if !is_identifier(&name) || name.starts_with("__") {
                     return None;
                 }
-                let signature = f["signature"].as_str()?.to_string();
                 let doc = f["docComments"]
                     .as_array()
                     .into_iter()
@@ -245,6 +252,7 @@ pub struct FunctionDoc {
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::vecmat::register(engine);
     super::units::register(engine);
+    super::cr3bp::register(engine);
     register_checks(engine, session);
 }
 

@@ -8,6 +8,7 @@
 //! | [`args`] | numbers (integers accepted), vectors or arrays, option maps |
 //! | [`vecmat`] | `Vec` and `Mat` |
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
+//! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -32,8 +33,20 @@ macro_rules! reg {
     }};
 }
 
+/// Register a documented property getter `obj.prop`.
+macro_rules! getter {
+    ($engine:expr, $owner:literal, $prop:literal, $ret:literal, $doc:literal,
+     |$s:ident : $t:ty| $body:expr) => {{
+        rhai::FuncRegistration::new_getter($prop)
+            .with_params_info([concat!("self: ", $owner), $ret])
+            .with_comments([concat!("/// ", $doc)])
+            .register_into_engine($engine, move |$s: $t| $crate::script::errors::guard($prop, || $body));
+    }};
+}
+
 pub mod args;
 pub mod checks;
+pub mod cr3bp;
 pub mod engine;
 pub mod errors;
 pub mod resolver;

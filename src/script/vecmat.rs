@@ -125,7 +125,7 @@ pub fn register(engine: &mut Engine) {
     reg!(
         engine,
         "dot",
-        ["a: Vec", "b: Vec or array", "float"],
+        ["a: Vec", "b: Vec|array", "float"],
         "Dot product.",
         |a: &mut Vector, b: Dynamic| {
             let b = vector(&b, "dot: b")?;
@@ -136,7 +136,7 @@ pub fn register(engine: &mut Engine) {
     reg!(
         engine,
         "cross",
-        ["a: Vec", "b: Vec or array", "Vec"],
+        ["a: Vec", "b: Vec|array", "Vec"],
         "Cross product of two 3-vectors.",
         |a: &mut Vector, b: Dynamic| {
             let b = vector(&b, "cross: b")?;
