@@ -1,1 +1,146 @@
-//! TODO
+//! Linearised relative motion in the LVLH frame of a chief under any position-only gravity
+//! model (two-body, J2), and the propagation of its state transition matrix along the chief.
+//!
+//! The plant (the general LVLH relative dynamics of B&S Ref. 20, linearised):
+//! rho'' = C G C^T rho - 2 w x rho' - w' x rho - w x (w x rho), i.e.
+//! A(t) = [[0, I], [-[w' x] - [w x]^2 + C G C^T, -2 [w x]]],
+//! with G the inertial gravity gradient at the chief, C the inertial -> LVLH rotation and w, w'
+//! the frame angular velocity and acceleration in LVLH components ([`Lvlh`]).
+
+use crate::astro::error::require_finite;
+use crate::astro::frames::lvlh::{skew, Lvlh};
+use crate::astro::integrate::{solve, Options, Solution};
+use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
+use nalgebra::SVector;
+
+/// A chief gravity model: acceleration, gravity gradient and jerk at an inertial position
+/// (B&S Eq. 64-66). Implemented by [`super::twobody::TwoBody`] and [`super::j2::J2Gravity`].
+pub trait GravityModel {
+    /// Gravitational parameter mu (km^3/s^2), for element conversions.
+    fn mu(&self) -> f64;
+    /// B&S Eq. 64: inertial acceleration a(r), km/s^2.
+    fn acceleration(&self, r: &Vec3) -> Vec3;
+    /// B&S Eq. 65: gravity gradient da/dr (3x3, symmetric), 1/s^2.
+    fn gradient(&self, r: &Vec3) -> Mat3;
+    /// B&S Eq. 66: jerk da/dt along the motion with velocity v, km/s^3. For a position-only
+    /// field this is (da/dr) v.
+    fn jerk(&self, r: &Vec3, v: &Vec3) -> Vec3 {
+        self.gradient(r) * v
+    }
+    /// Acceleration, gradient and jerk together (the gradient is evaluated once).
+    fn acceleration_gradient_jerk(&self, r: &Vec3, v: &Vec3) -> (Vec3, Mat3, Vec3) {
+        let g = self.gradient(r);
+        (self.acceleration(r), g, g * v)
+    }
+}
+
+/// The LVLH plant A from a chief frame and the inertial gravity gradient G at the chief:
+/// A = [[0, I], [-[w' x] - [w x]^2 + C G C^T, -2 [w x]]].
+pub fn plant_from_frame(frame: &Lvlh, gradient: &Mat3) -> Mat6 {
+    let w = skew(&frame.omega);
+    let wd = skew(&frame.omega_dot);
+    let lower_left = frame.dcm * gradient * frame.dcm.transpose() - wd - w * w;
+    let mut a = Mat6::zeros();
+    a.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
+    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&lower_left);
+    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&(w * -2.0));
+    a
+}
+
+/// The LVLH plant A(t) at a chief inertial state under `model` (see the module doc).
+/// A degenerate chief (h = 0) gives non-finite entries.
+pub fn plant_at<G: GravityModel + ?Sized>(model: &G, chief: &Vec6) -> Mat6 {
+    let r = Vec3::new(chief[0], chief[1], chief[2]);
+    let v = Vec3::new(chief[3], chief[4], chief[5]);
+    let (a, g, j) = model.acceleration_gradient_jerk(&r, &v);
+    plant_from_frame(&Lvlh::new_unchecked(&r, &v, &a, &j), &g)
+}
+
+/// Right-hand side of the 42-state system: chief (r, v) then Phi_lvlh column-major.
+/// Allocation-free (static nalgebra types only).
+pub fn lvlh_stm_rhs<G: GravityModel + ?Sized>(
+    model: &G,
+    x: &SVector<f64, 42>,
+    dx: &mut SVector<f64, 42>,
+) {
+    let r = Vec3::new(x[0], x[1], x[2]);
+    let v = Vec3::new(x[3], x[4], x[5]);
+    let (a, g, j) = model.acceleration_gradient_jerk(&r, &v);
+    let plant = plant_from_frame(&Lvlh::new_unchecked(&r, &v, &a, &j), &g);
+    let phi = Mat6::from_column_slice(&x.as_slice()[6..42]);
+    let dphi = plant * phi;
+    dx[0] = v.x;
+    dx[1] = v.y;
+    dx[2] = v.z;
+    dx[3] = a.x;
+    dx[4] = a.y;
+    dx[5] = a.z;
+    for c in 0..6 {
+        for rr in 0..6 {
+            dx[6 + 6 * c + rr] = dphi[(rr, c)];
+        }
+    }
+}
+
+/// Propagate the chief under `model` together with the LVLH linear STM Phi_lvlh(t, t0)
+/// (Phi' = A(t) Phi, Phi(t0) = I) from t0 to t1.
+pub fn propagate_lvlh_stm<G: GravityModel + ?Sized>(
+    model: &G,
+    t0: f64,
+    chief0: &Vec6,
+    t1: f64,
+    opts: &Options,
+) -> Result<LvlhStm> {
+    for k in 0..6 {
+        require_finite("chief state", chief0[k])?;
+    }
+    require_finite("initial time", t0)?;
+    require_finite("final time", t1)?;
+    // Fail early with a clear error for a degenerate chief.
+    Lvlh::from_chief(model, chief0)?;
+    let mut x0 = SVector::<f64, 42>::zeros();
+    x0.fixed_rows_mut::<6>(0).copy_from(chief0);
+    for k in 0..6 {
+        x0[6 + 7 * k] = 1.0;
+    }
+    let solution = solve(|_t, x, dx| lvlh_stm_rhs(model, x, dx), t0, x0, t1, opts)?;
+    Ok(LvlhStm { solution })
+}
+
+/// A chief trajectory with its LVLH linear STM Phi_lvlh(t, t0), dense in time.
+#[derive(Debug, Clone)]
+pub struct LvlhStm {
+    /// The 42-state solution: chief (r, v) then Phi column-major.
+    pub solution: Solution<SVector<f64, 42>>,
+}
+
+impl LvlhStm {
+    /// Epoch t0.
+    pub fn t0(&self) -> f64 {
+        self.solution.t0()
+    }
+    /// Final time t1.
+    pub fn t1(&self) -> f64 {
+        self.solution.t1()
+    }
+    /// Phi_lvlh(t, t0): maps the LVLH relative state (rho, rho') at t0 to t (linear dynamics).
+    pub fn stm_at(&self, t: f64) -> Result<Mat6> {
+        Ok(unpack_stm(&self.solution.state_at(t)?))
+    }
+    /// Chief inertial state at t.
+    pub fn chief_state_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
+    }
+    /// Phi_lvlh(t1, t0).
+    pub fn final_stm(&self) -> Mat6 {
+        unpack_stm(self.solution.final_state())
+    }
+    /// Chief inertial state at t1.
+    pub fn final_chief_state(&self) -> Vec6 {
+        self.solution.final_state().fixed_rows::<6>(0).into_owned()
+    }
+}
+
+fn unpack_stm(x: &SVector<f64, 42>) -> Mat6 {
+    Mat6::from_column_slice(&x.as_slice()[6..42])
+}

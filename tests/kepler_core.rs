@@ -1,0 +1,356 @@
+//! Domain core: Keplerian elements, two-body and J2 gravity, LVLH frames, element differences
+//! and the linearised LVLH relative dynamics. Every tolerance states its reason.
+
+use relmo::astro::constants::EARTH;
+use relmo::astro::dynamics::j2::J2Gravity;
+use relmo::astro::dynamics::relative::{plant_at, GravityModel};
+use relmo::astro::dynamics::twobody::{self, TwoBody};
+use relmo::astro::dynamics::Dynamics;
+use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements, RelativeTruth};
+use relmo::astro::frames::lvlh::Lvlh;
+use relmo::astro::kepler::{self, Elements};
+use relmo::astro::{Error, Mat3, Vec3, Vec6};
+use std::f64::consts::PI;
+
+const MU: f64 = EARTH.mu;
+
+fn deg(x: f64) -> f64 {
+    x.to_radians()
+}
+
+/// The papers' chiefs (B&S Table 1 and Fig. 2) plus generic, near-circular and high-e orbits.
+fn chiefs() -> Vec<Elements> {
+    vec![
+        Elements::new(8600.0, 0.2, deg(25.0), 0.0, deg(270.001), deg(90.0)).unwrap(),
+        Elements::new(12000.0, 0.4, deg(25.0), 0.0, deg(270.001), deg(90.0)).unwrap(),
+        Elements::new(7000.0, 0.01, deg(98.0), deg(40.0), deg(10.0), deg(200.0)).unwrap(),
+        Elements::new(26000.0, 0.7, deg(63.4), deg(300.0), deg(270.0), deg(350.0)).unwrap(),
+        Elements::new(42164.0, 0.05, deg(170.0), deg(120.0), deg(45.0), deg(3.0)).unwrap(),
+    ]
+}
+
+fn table1_chief() -> Elements {
+    chiefs()[0]
+}
+
+fn table1_delta() -> DeltaElements {
+    DeltaElements::new(0.0, 0.0002, deg(0.02), 0.0, 0.0, deg(0.003)).unwrap()
+}
+
+fn rel(a: &Vec6, b: &Vec6) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+fn ang_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    d.min(2.0 * PI - d)
+}
+
+// ---------------------------------------------------------------- elements
+
+#[test]
+fn elements_state_round_trip() {
+    // Tolerance 1e-13 relative on the state and 1e-11 on angles: a few round-offs of the
+    // rotation and of atan2 at |r| ~ 1e4 km.
+    for el in chiefs() {
+        let x = el.to_state(MU);
+        let back = Elements::from_state(MU, &x).unwrap();
+        assert!((back.a - el.a).abs() / el.a < 1e-13, "a {} vs {}", back.a, el.a);
+        assert!((back.e - el.e).abs() < 1e-13);
+        assert!((back.i - el.i).abs() < 1e-12);
+        assert!(ang_diff(back.raan, el.raan) < 1e-11);
+        assert!(ang_diff(back.argp, el.argp) < 1e-11);
+        assert!(ang_diff(back.f, el.f) < 1e-11);
+        let x2 = back.to_state(MU);
+        assert!(rel(&x2, &x) < 1e-13, "state round trip {}", rel(&x2, &x));
+    }
+}
+
+#[test]
+fn circular_and_equatorial_conventions_reproduce_the_state() {
+    // Singular element sets: the documented conventions must give back the same state (1e-13).
+    let cases = [
+        Elements::new(7000.0, 0.0, deg(30.0), deg(50.0), 0.0, deg(80.0)).unwrap(),
+        Elements::new(7000.0, 0.1, 0.0, 0.0, deg(30.0), deg(80.0)).unwrap(),
+        Elements::new(7000.0, 0.0, 0.0, 0.0, 0.0, deg(123.0)).unwrap(),
+        Elements::new(7000.0, 0.1, PI, 0.0, deg(30.0), deg(80.0)).unwrap(),
+    ];
+    for el in cases {
+        let x = el.to_state(MU);
+        let back = Elements::from_state(MU, &x).unwrap();
+        assert!(rel(&back.to_state(MU), &x) < 1e-13, "{el:?} -> {back:?}");
+    }
+    let circ = Elements::from_state(MU, &cases[0].to_state(MU)).unwrap();
+    assert_eq!((circ.e, circ.argp), (0.0, 0.0));
+    assert!(ang_diff(circ.f, deg(80.0)) < 1e-12, "circular: f is the argument of latitude");
+    let eq = Elements::from_state(MU, &cases[1].to_state(MU)).unwrap();
+    assert_eq!((eq.i, eq.raan), (0.0, 0.0));
+}
+
+#[test]
+fn derived_quantities() {
+    let el = table1_chief();
+    // Period of a = 8600 km about the Earth: 2 pi sqrt(a^3/mu) = 7936.5... s (exact formula).
+    let t = 2.0 * PI * (8600.0f64.powi(3) / MU).sqrt();
+    assert!((el.period(MU) - t).abs() < 1e-9);
+    assert!((el.semi_latus_rectum() - 8600.0 * 0.96).abs() < 1e-12);
+    assert!((el.argument_of_latitude() - deg(360.001)).abs() < 1e-12);
+    let x = el.to_state(MU);
+    let r = Vec3::new(x[0], x[1], x[2]);
+    let v = Vec3::new(x[3], x[4], x[5]);
+    assert!((r.norm() - el.radius()).abs() < 1e-9);
+    assert!((r.cross(&v).norm() - el.angular_momentum(MU)).abs() < 1e-9);
+}
+
+#[test]
+fn bad_elements_give_specific_errors() {
+    let msg = |r: Result<Elements, Error>| match r {
+        Err(e) => e.to_string(),
+        Ok(el) => panic!("accepted {el:?}"),
+    };
+    let m = msg(Elements::new(8600.0, 1.2, 0.1, 0.0, 0.0, 0.0));
+    assert!(
+        m.contains(
+            "eccentricity e = 1.2 must satisfy 0 <= e < 1 (relmo handles closed orbits only)"
+        ),
+        "{m}"
+    );
+    assert!(msg(Elements::new(8600.0, 1.0, 0.1, 0.0, 0.0, 0.0)).contains("e = 1 must"));
+    assert!(msg(Elements::new(8600.0, -0.1, 0.1, 0.0, 0.0, 0.0)).contains("e = -0.1 must"));
+    assert!(msg(Elements::new(0.0, 0.1, 0.1, 0.0, 0.0, 0.0)).contains("a = 0 km must be positive"));
+    assert!(msg(Elements::new(-5.0, 0.1, 0.1, 0.0, 0.0, 0.0)).contains("a = -5 km"));
+    assert!(msg(Elements::new(8600.0, 0.1, 4.0, 0.0, 0.0, 0.0)).contains("inclination i = 4 rad"));
+    assert!(msg(Elements::new(8600.0, 0.1, -0.1, 0.0, 0.0, 0.0)).contains("0 <= i <= pi"));
+    let nan = msg(Elements::new(8600.0, 0.1, 0.1, f64::NAN, 0.0, 0.0));
+    assert!(nan.contains("right ascension") && nan.contains("NaN is not a finite number"), "{nan}");
+    assert!(msg(Elements::new(f64::INFINITY, 0.1, 0.1, 0.0, 0.0, 0.0)).contains("inf is not"));
+    assert!(matches!(
+        Elements::new(8600.0, 0.1, 0.1, 0.0, 0.0, f64::NAN),
+        Err(Error::InvalidInput { name: "true anomaly", .. })
+    ));
+    // A hyperbolic state.
+    let x = Vec6::new(7000.0, 0.0, 0.0, 0.0, 12.0, 0.0);
+    let m = msg(Elements::from_state(MU, &x));
+    assert!(m.contains("must satisfy 0 <= e < 1 (relmo handles closed orbits only)"), "{m}");
+    // Rectilinear motion.
+    let x = Vec6::new(7000.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+    assert!(matches!(Elements::from_state(MU, &x), Err(Error::Singular { .. })));
+    // A deputy with negative eccentricity from element differences.
+    let circ = Elements::new(7000.0, 0.0, 0.5, 0.0, 0.0, 0.0).unwrap();
+    let d = DeltaElements { de: -1e-4, ..Default::default() };
+    assert!(msg(d.deputy_of(&circ)).contains("e = -0.0001"));
+    assert!(DeltaElements::new(0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0).is_err());
+}
+
+#[test]
+fn anomaly_conversions_and_kepler_solver() {
+    // Kepler's equation residual to 1e-14 (round-off of E - e sin E with |E| <= ~20 rad) for
+    // e up to 0.999, including near periapsis where 1 - e cos E is tiny.
+    for &e in &[0.0, 0.1, 0.5, 0.9, 0.99, 0.999] {
+        for k in -200..=200 {
+            let m = k as f64 * 0.0917 + 1e-9 * k as f64;
+            let ecc = kepler::solve_kepler(m, e).unwrap();
+            let res = (ecc - e * ecc.sin() - m).abs();
+            assert!(res < 1e-14 * (1.0 + m.abs()), "e {e} M {m} residual {res}");
+            let f = kepler::eccentric_to_true(ecc, e);
+            // Unwrapped: the revolution count is kept.
+            assert!((kepler::true_to_eccentric(f, e) - ecc).abs() < 1e-11, "e {e} M {m}");
+            assert!((kepler::true_to_mean(f, e) - m).abs() < 1e-11 * (1.0 + m.abs()));
+            assert!((f - m).abs() < PI, "f and M stay on the same revolution");
+        }
+    }
+    assert!(kepler::solve_kepler(1.0, 1.0).is_err());
+    assert!(kepler::solve_kepler(f64::NAN, 0.5).is_err());
+}
+
+#[test]
+fn analytic_propagation_over_one_period_returns() {
+    // After exactly one period the state repeats (1e-12 relative: Kepler solve + rotations)
+    // and f advanced by exactly 2 pi (unwrapped).
+    for el in chiefs() {
+        let t = el.period(MU);
+        let p = el.propagate(MU, 3.0 * t).unwrap();
+        assert!((p.f - el.f - 6.0 * PI).abs() < 1e-10, "{} vs {}", p.f, el.f);
+        assert!(rel(&p.to_state(MU), &el.to_state(MU)) < 1e-12);
+        let back = el.propagate(MU, 0.37 * t).unwrap().propagate(MU, -0.37 * t).unwrap();
+        assert!((back.f - el.f).abs() < 1e-11);
+    }
+}
+
+// ---------------------------------------------------------------- gravity
+
+fn fd_gradient(model: &dyn GravityModel, r: &Vec3, h: f64) -> Mat3 {
+    let mut g = Mat3::zeros();
+    for k in 0..3 {
+        let mut dp = *r;
+        let mut dm = *r;
+        dp[k] += h;
+        dm[k] -= h;
+        let col = (model.acceleration(&dp) - model.acceleration(&dm)) / (2.0 * h);
+        g.set_column(k, &col);
+    }
+    g
+}
+
+#[test]
+fn gravity_gradients_match_finite_differences() {
+    // Central differences with h = 1e-2 km at r ~ 7000-9000 km: truncation ~ (h/r)^2 ~ 1e-12
+    // relative, round-off ~ eps |a| / (h |G|) ~ 1e-12; tolerance 1e-8 relative to |G|.
+    let j2 = J2Gravity::earth();
+    let tilted =
+        J2Gravity::new(EARTH.mu, EARTH.radius, EARTH.j2, Vec3::new(0.3, -0.2, 1.0)).unwrap();
+    let tb = TwoBody::earth();
+    for el in chiefs() {
+        let x = el.to_state(MU);
+        let r = Vec3::new(x[0], x[1], x[2]);
+        for model in [&j2 as &dyn GravityModel, &tilted, &tb] {
+            let g = model.gradient(&r);
+            let fd = fd_gradient(model, &r, 1e-2);
+            let err = (g - fd).norm() / g.norm();
+            assert!(err < 1e-8, "gradient error {err}");
+            assert!((g - g.transpose()).norm() < 1e-15 * g.norm() * 10.0, "symmetric");
+        }
+        // The J2 part alone (printed Eq. 65) against differences of the J2 part of Eq. 64.
+        let h = 1e-2;
+        let mut fd = Mat3::zeros();
+        for k in 0..3 {
+            let (mut dp, mut dm) = (r, r);
+            dp[k] += h;
+            dm[k] -= h;
+            fd.set_column(k, &((j2.j2_acceleration(&dp) - j2.j2_acceleration(&dm)) / (2.0 * h)));
+        }
+        let gj = j2.j2_gradient(&r);
+        assert!((gj - fd).norm() / gj.norm() < 1e-8, "printed Eq. 65 (J2 part)");
+        // Two-body part: traceless (Laplace), J2 part too.
+        assert!(twobody::gravity_gradient(MU, &r).trace().abs() < 1e-20);
+        assert!(gj.trace().abs() < 1e-12 * gj.norm());
+    }
+}
+
+#[test]
+fn j2_acceleration_known_value_and_jerk_matches_finite_differences() {
+    // Over the pole (r = (0, 0, R)): a_J2 = -3 mu J2 / R^2 * (1 - 5 + 2)/2 z = +3 mu J2/R^2 z...
+    // i.e. a_J2 = -(3/2) mu J2 / R^2 (-2) z = 3 mu J2 / R^2 z (exact closed form).
+    let j2 = J2Gravity::earth();
+    let r = Vec3::new(0.0, 0.0, EARTH.radius);
+    let aj = j2.j2_acceleration(&r);
+    let expect = 3.0 * MU * EARTH.j2 / (EARTH.radius * EARTH.radius);
+    assert!((aj.z - expect).abs() < 1e-15 && aj.x == 0.0 && aj.y == 0.0);
+    // Equator: a_J2 = -(3/2) mu J2 / R^2 x_hat.
+    let r = Vec3::new(EARTH.radius, 0.0, 0.0);
+    let aj = j2.j2_acceleration(&r);
+    assert!((aj.x + 1.5 * MU * EARTH.j2 / EARTH.radius.powi(2)).abs() < 1e-15);
+
+    // Jerk (derived Eq. 66) vs the central difference of Eq. 64 along the straight line
+    // r +- s v (the jerk is the directional derivative along v): step s = 1e-3 s, truncation
+    // ~ (s v / r)^2 ~ 1e-12, tolerance 1e-8 relative.
+    for el in chiefs() {
+        let x = el.to_state(MU);
+        let r = Vec3::new(x[0], x[1], x[2]);
+        let v = Vec3::new(x[3], x[4], x[5]);
+        let s = 1e-3;
+        let fd = (j2.acceleration(&(r + v * s)) - j2.acceleration(&(r - v * s))) / (2.0 * s);
+        let jerk = j2.jerk(&r, &v);
+        assert!(
+            (jerk - fd).norm() / jerk.norm() < 1e-8,
+            "jerk {}",
+            (jerk - fd).norm() / jerk.norm()
+        );
+        let (a, g, jj) = j2.acceleration_gradient_jerk(&r, &v);
+        assert_eq!((a, g, jj), (j2.acceleration(&r), j2.gradient(&r), jerk));
+    }
+}
+
+#[test]
+fn dynamics_jacobian_matches_finite_differences() {
+    // Jacobian of the 6-state derivative: tolerance 1e-8 (central differences, see above).
+    let j2 = J2Gravity::earth();
+    let x = table1_chief().to_state(MU);
+    let jac = j2.jacobian(0.0, &x);
+    for k in 0..6 {
+        let h = if k < 3 { 1e-2 } else { 1e-5 };
+        let (mut xp, mut xm) = (x, x);
+        xp[k] += h;
+        xm[k] -= h;
+        let col = (j2.derivative(0.0, &xp) - j2.derivative(0.0, &xm)) / (2.0 * h);
+        let c = jac.column(k);
+        assert!((c - col).norm() <= 1e-8 * c.norm().max(1e-6), "column {k}");
+    }
+}
+
+// ---------------------------------------------------------------- LVLH
+
+#[test]
+fn lvlh_round_trip_and_axes() {
+    // Round trip to 1e-12 relative (rotations are orthonormal to round-off).
+    let j2 = J2Gravity::earth();
+    let chief = table1_chief();
+    let xc = chief.to_state(MU);
+    let frame = Lvlh::from_chief(&j2, &xc).unwrap();
+    let c = frame.dcm;
+    assert!((c * c.transpose() - Mat3::identity()).norm() < 1e-15);
+    assert!((c.determinant() - 1.0).abs() < 1e-15);
+    let xd = table1_delta().deputy_of(&chief).unwrap().to_state(MU);
+    let rel_state = frame.to_lvlh(&xd);
+    let back = frame.to_inertial(&rel_state);
+    assert!((back - xd).norm() / xd.norm() < 1e-15 * 10.0);
+    let arbitrary = Vec6::new(1.0, -2.0, 0.5, 1e-3, 2e-3, -1e-3);
+    let rt = frame.to_lvlh(&frame.to_inertial(&arbitrary));
+    assert!((rt - arbitrary).norm() / arbitrary.norm() < 1e-12, "{}", (rt - arbitrary).norm());
+    // The linear map T reproduces to_lvlh exactly (it is linear) and inverts.
+    let t = frame.relative_map();
+    let lin = t * (xd - xc);
+    assert!((lin - rel_state).norm() < 1e-12 * rel_state.norm());
+    assert!((t * frame.relative_map_inverse() - relmo::astro::Mat6::identity()).norm() < 1e-14);
+    // Keplerian chief: omega = (0, 0, h/r^2), omega_dot_n = -2 h r_dot / r^3.
+    let k = Lvlh::from_chief(&TwoBody::earth(), &xc).unwrap();
+    assert!(k.omega.x.abs() < 1e-20 && k.omega_dot.x.abs() < 1e-22);
+    let h = chief.angular_momentum(MU);
+    assert!((k.omega.z - h / chief.radius().powi(2)).abs() < 1e-16);
+    // J2 chief: omega_r = r a_n / h ~ J2 (R/r)^2 n sin(i) cos(i) sin(u): tiny at the Table 1
+    // epoch (u = 0.001 deg), order 1e-6 n elsewhere.
+    assert!(frame.omega.x.abs() < 1e-10);
+    let other = Lvlh::from_chief(&j2, &chiefs()[2].to_state(MU)).unwrap();
+    assert!(other.omega.x.abs() > 1e-8, "J2 omega_r = {}", other.omega.x);
+}
+
+#[test]
+fn keplerian_frame_rates_match_analytic_finite_differences() {
+    // Frame along the analytic Kepler orbit; d C/dt = -[w x] C (w in LVLH components), checked
+    // with a central difference of step 0.5 s (truncation (n dt)^2 ~ 1e-7 of w... relative to
+    // |w| we ask 1e-7), and w_dot vs the central difference of w (1e-6 relative).
+    let tb = TwoBody::earth();
+    let chief = chiefs()[1];
+    let dt = 0.5;
+    for &t in &[0.0, 1000.0, 5000.0] {
+        let frame = |tt: f64| {
+            Lvlh::from_chief(&tb, &chief.propagate(MU, tt).unwrap().to_state(MU)).unwrap()
+        };
+        let (fm, f0, fp) = (frame(t - dt), frame(t), frame(t + dt));
+        let cdot = (fp.dcm - fm.dcm) / (2.0 * dt);
+        let wx = -cdot * f0.dcm.transpose();
+        let w = Vec3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
+        assert!((w - f0.omega).norm() < 1e-7 * f0.omega.norm(), "t {t}: {w:?} vs {:?}", f0.omega);
+        let wd = (fp.omega - fm.omega) / (2.0 * dt);
+        assert!((wd - f0.omega_dot).norm() < 1e-6 * f0.omega_dot.norm(), "t {t}");
+    }
+}
+
+#[test]
+fn deputy_state_at_epoch_is_the_truth_at_zero() {
+    // The epoch state equals the Kepler truth at t = 0 (same formulas: round-off only).
+    let chief = table1_chief();
+    let d = table1_delta();
+    let tb = TwoBody::earth();
+    let x0 = deputy_lvlh_at_epoch(&tb, &chief, &d).unwrap();
+    let truth = RelativeTruth::kepler(MU, &chief, &d).unwrap();
+    let xt = truth.deputy_lvlh_at(0.0).unwrap();
+    assert!((x0 - xt).norm() < 1e-12, "{}", (x0 - xt).norm());
+    // Sizes: delta f = 0.003 deg at r = 8256 km gives ~0.43 km along-track, di = 0.02 deg
+    // at r gives ~2.9 km cross-track amplitude; the epoch sits at argument of latitude 0.001
+    // deg, so z is small there and z' carries the inclination difference.
+    assert!(x0.fixed_rows::<3>(0).norm() > 0.1 && x0.fixed_rows::<3>(0).norm() < 10.0);
+    println!("Table 1 deputy LVLH state at epoch: {x0:?}");
+    let plant = plant_at(&tb, &chief.to_state(MU));
+    assert!(plant.iter().all(|v| v.is_finite()));
+}
