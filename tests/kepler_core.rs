@@ -354,3 +354,327 @@ fn deputy_state_at_epoch_is_the_truth_at_zero() {
     let plant = plant_at(&tb, &chief.to_state(MU));
     assert!(plant.iter().all(|v| v.is_finite()));
 }
+
+// ---------------------------------------------------------------- with the integrator
+
+use relmo::astro::dynamics::relative::propagate_lvlh_stm;
+use relmo::astro::elements::oe_diff::TRUTH_TOL;
+use relmo::astro::integrate::{propagate, propagate_stm, Options};
+use relmo::astro::Mat6;
+
+fn rv(x: &Vec6) -> (Vec3, Vec3) {
+    (Vec3::new(x[0], x[1], x[2]), Vec3::new(x[3], x[4], x[5]))
+}
+
+/// Scale a 6x6 STM to nondimensional units (time 1/n): D Phi D^-1, D = diag(1, 1, 1, 1/n...).
+fn scaled(phi: &Mat6, n: f64) -> Mat6 {
+    let mut d = Mat6::identity();
+    for k in 3..6 {
+        d[(k, k)] = 1.0 / n;
+    }
+    let mut dinv = Mat6::identity();
+    for k in 3..6 {
+        dinv[(k, k)] = n;
+    }
+    d * phi * dinv
+}
+
+/// Two-body right-hand side for the reference DOP853 of the `differential-equations` crate.
+struct RefTwoBody;
+impl differential_equations::prelude::ODE<f64, [f64; 6]> for RefTwoBody {
+    fn diff(&self, _t: f64, y: &[f64; 6], dy: &mut [f64; 6]) {
+        let r = (y[0] * y[0] + y[1] * y[1] + y[2] * y[2]).sqrt();
+        let k = -MU / (r * r * r);
+        *dy = [y[3], y[4], y[5], k * y[0], k * y[1], k * y[2]];
+    }
+}
+
+/// Position error after 10 orbits (relmo, reference DOP853) and relmo's worst dense-output error.
+fn ten_orbit_errors(el: &Elements, tol: f64) -> (f64, f64, f64) {
+    use differential_equations::prelude::*;
+    let t1 = 10.0 * el.period(MU);
+    let x0 = el.to_state(MU);
+    let sol = propagate(&TwoBody::earth(), 0.0, x0, t1, &Options::with_tol(tol, tol)).unwrap();
+    let mut worst: f64 = 0.0;
+    for k in 0..=100 {
+        let t = t1 * k as f64 / 100.0;
+        let ana = el.propagate(MU, t).unwrap().to_state(MU);
+        worst = worst.max((sol.state_at(t).unwrap() - ana).fixed_rows::<3>(0).norm());
+    }
+    let ana = el.propagate(MU, t1).unwrap().to_state(MU);
+    let fin = (sol.final_state() - ana).fixed_rows::<3>(0).norm();
+    let x0a: [f64; 6] = x0.into();
+    let r = IVP::ode(&RefTwoBody, 0.0, t1, x0a)
+        .method(ExplicitRungeKutta::dop853().rtol(tol).atol(tol))
+        .solve()
+        .unwrap();
+    let yl = Vec6::from(*r.y.last().unwrap());
+    (fin, (yl - ana).fixed_rows::<3>(0).norm(), worst)
+}
+
+#[test]
+fn numerical_two_body_matches_keplers_equation() {
+    // e = 0.7, 10 orbits vs Kepler's equation. At rtol = atol = 1e-12 DOP853's global error is
+    // ~ 1e-4 km for a Molniya-size orbit (a = 26000 km): relmo's integrator must match the
+    // independent DOP853 of the `differential-equations` crate (same algorithm) within 50 %,
+    // and stay < 2e-4 km. The 1e-5 km bound holds at rtol = atol = 1e-13 for a = 12000 km.
+    let molniya = Elements::new(26000.0, 0.7, deg(63.4), deg(30.0), deg(270.0), deg(10.0)).unwrap();
+    let (fin, reference, worst) = ten_orbit_errors(&molniya, 1e-12);
+    println!(
+        "two-body a 26000 e 0.7, 10 orbits, rtol 1e-12: final position error {fin:.3e} km \
+         (reference DOP853 {reference:.3e} km), worst dense {worst:.3e} km"
+    );
+    assert!(fin < 2e-4 && worst < 2e-4 && fin < 1.5 * reference);
+    let fig2 = Elements::new(12000.0, 0.7, deg(25.0), 0.0, deg(270.001), deg(90.0)).unwrap();
+    let (fin, reference, worst) = ten_orbit_errors(&fig2, 1e-13);
+    println!(
+        "two-body a 12000 e 0.7, 10 orbits, rtol 1e-13: final position error {fin:.3e} km \
+         (reference DOP853 {reference:.3e} km), worst dense {worst:.3e} km"
+    );
+    assert!(fin < 1e-5 && worst < 1e-5);
+}
+
+#[test]
+fn energy_and_angular_momentum_are_conserved_over_100_orbits() {
+    // 100 orbits of the Table 1 chief (rtol 1e-12): relative drift < 1e-10.
+    let el = table1_chief();
+    let x0 = el.to_state(MU);
+    let t1 = 100.0 * el.period(MU);
+    let sol = propagate(&TwoBody::earth(), 0.0, x0, t1, &Options::default()).unwrap();
+    let energy = |x: &Vec6| {
+        let (r, v) = rv(x);
+        0.5 * v.norm_squared() - MU / r.norm()
+    };
+    let hvec = |x: &Vec6| {
+        let (r, v) = rv(x);
+        r.cross(&v)
+    };
+    let x1 = sol.final_state();
+    let de = ((energy(x1) - energy(&x0)) / energy(&x0)).abs();
+    let dh = (hvec(x1) - hvec(&x0)).norm() / hvec(&x0).norm();
+    println!("100 orbits: relative energy drift {de:.3e}, angular momentum drift {dh:.3e}");
+    assert!(de < 1e-10 && dh < 1e-10);
+    // J2 conserves energy (static field) and the polar component of h (axial symmetry).
+    let j2 = J2Gravity::earth();
+    let sol = propagate(&j2, 0.0, x0, t1, &Options::default()).unwrap();
+    let u = |x: &Vec6| {
+        let (r, v) = rv(x);
+        let rn = r.norm();
+        let s = r.z / rn;
+        0.5 * v.norm_squared() - MU / rn
+            + MU * EARTH.j2 * EARTH.radius.powi(2) / (2.0 * rn.powi(3)) * (3.0 * s * s - 1.0)
+    };
+    let x1 = sol.final_state();
+    let de = ((u(x1) - u(&x0)) / u(&x0)).abs();
+    let dhz = (hvec(x1).z - hvec(&x0).z).abs() / hvec(&x0).norm();
+    println!("J2, 100 orbits: relative energy drift {de:.3e}, h_z drift {dhz:.3e}");
+    // The J2 energy drifts slightly more (measured 1.2e-10): bound 5e-10.
+    assert!(de < 5e-10 && dhz < 1e-10);
+}
+
+const FD_DR: f64 = 0.05;
+const FD_DV: f64 = 5e-5;
+
+fn fd_flow_stm<D: Dynamics>(model: &D, x0: &Vec6, t1: f64, opts: &Options) -> Mat6 {
+    let mut phi = Mat6::zeros();
+    for k in 0..6 {
+        let h = if k < 3 { FD_DR } else { FD_DV };
+        let (mut xp, mut xm) = (*x0, *x0);
+        xp[k] += h;
+        xm[k] -= h;
+        let fp = *propagate(model, 0.0, xp, t1, opts).unwrap().final_state();
+        let fm = *propagate(model, 0.0, xm, t1, opts).unwrap().final_state();
+        phi.set_column(k, &((fp - fm) / (2.0 * h)));
+    }
+    phi
+}
+
+#[test]
+fn stm_matches_central_differences_of_the_flow() {
+    // One orbit of the Table 1 chief. Steps 0.05 km / 5e-5 km/s: the truncation error of the
+    // central difference scales as h^2 (measured 4.5e-7 at 10x larger steps, 4.5e-9 here) and
+    // integration noise (rtol 1e-13) ~ 1e-13 |x| / h is below it: tolerance 1e-7 relative
+    // (norm of the STM scaled to time unit 1/n).
+    let el = table1_chief();
+    let x0 = el.to_state(MU);
+    let n = el.mean_motion(MU);
+    let t1 = el.period(MU);
+    let opts = Options::with_tol(1e-13, 1e-13);
+    let tb = TwoBody::earth();
+    let j2 = J2Gravity::earth();
+    let e_tb = {
+        let stm = propagate_stm(&tb, 0.0, x0, t1, &opts).unwrap().final_stm();
+        let fd = fd_flow_stm(&tb, &x0, t1, &opts);
+        (scaled(&stm, n) - scaled(&fd, n)).norm() / scaled(&stm, n).norm()
+    };
+    let e_j2 = {
+        let stm = propagate_stm(&j2, 0.0, x0, t1, &opts).unwrap().final_stm();
+        let fd = fd_flow_stm(&j2, &x0, t1, &opts);
+        (scaled(&stm, n) - scaled(&fd, n)).norm() / scaled(&stm, n).norm()
+    };
+    println!("STM vs finite differences (one orbit): two-body {e_tb:.3e}, J2 {e_j2:.3e}");
+    assert!(e_tb < 1e-7 && e_j2 < 1e-7);
+}
+
+#[test]
+fn j2_frame_rates_match_finite_differences_along_an_integrated_orbit() {
+    // omega from dC/dt = -[w x] C with a central difference of dt = 1 s on the dense output of
+    // a J2 orbit (rtol 1e-13): truncation (n dt)^2 / 6 ~ 1e-7 relative, interpolation noise
+    // ~ 1e-13 / dt. Tolerances: 1e-6 of |omega|, and 1e-4 of max |omega_r| for the small J2
+    // component alone (omega_r crosses zero twice per orbit). omega_dot against the central
+    // difference of omega: 1e-5 of |omega_dot| and 1e-4 of max |omega_dot_r|.
+    let j2 = J2Gravity::earth();
+    for el in [table1_chief(), chiefs()[2]] {
+        let x0 = el.to_state(MU);
+        let t1 = el.period(MU);
+        let sol = propagate(&j2, 0.0, x0, t1, &Options::with_tol(TRUTH_TOL, TRUTH_TOL)).unwrap();
+        let frame = |t: f64| Lvlh::from_chief(&j2, &sol.state_at(t).unwrap()).unwrap();
+        let dt = 1.0;
+        let (mut e_w, mut e_wr, mut e_wd, mut e_wdr): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
+        let (mut max_wr, mut max_wdr): (f64, f64) = (0.0, 0.0);
+        for k in 1..32 {
+            let t = t1 * k as f64 / 32.0;
+            let (fm, f0, fp) = (frame(t - dt), frame(t), frame(t + dt));
+            let cdot = (fp.dcm - fm.dcm) / (2.0 * dt);
+            let wx = -cdot * f0.dcm.transpose();
+            let w = Vec3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
+            let wd = (fp.omega - fm.omega) / (2.0 * dt);
+            e_w = e_w.max((w - f0.omega).norm() / f0.omega.norm());
+            e_wr = e_wr.max((w.x - f0.omega.x).abs());
+            e_wd = e_wd.max((wd - f0.omega_dot).norm() / f0.omega_dot.norm());
+            e_wdr = e_wdr.max((wd.x - f0.omega_dot.x).abs());
+            max_wr = max_wr.max(f0.omega.x.abs());
+            max_wdr = max_wdr.max(f0.omega_dot.x.abs());
+            assert!(w.y.abs() < 1e-6 * f0.omega.norm(), "omega_t = 0");
+        }
+        let (e_wr, e_wdr) = (e_wr / max_wr, e_wdr / max_wdr);
+        println!(
+            "J2 frame (a {}, i {:.0} deg): max |omega_r| {max_wr:.3e} rad/s; FD errors: omega {e_w:.2e}, \
+             omega_r {e_wr:.2e}, omega_dot {e_wd:.2e}, omega_dot_r {e_wdr:.2e}",
+            el.a,
+            el.i.to_degrees()
+        );
+        assert!(e_w < 1e-6 && e_wr < 1e-4 && e_wd < 1e-5 && e_wdr < 1e-4);
+    }
+}
+
+/// max over t of the scaled relative difference between the LVLH STM and T(t) Phi_in T(t0)^-1.
+fn lvlh_vs_inertial<G: GravityModel + Dynamics>(model: &G, el: &Elements, orbits: f64) -> f64 {
+    let x0 = el.to_state(MU);
+    let n = el.mean_motion(MU);
+    let t1 = orbits * el.period(MU);
+    let opts = Options::with_tol(1e-13, 1e-13);
+    let lvlh = propagate_lvlh_stm(model, 0.0, &x0, t1, &opts).unwrap();
+    let inertial = propagate_stm(model, 0.0, x0, t1, &opts).unwrap();
+    let t0inv = Lvlh::from_chief(model, &x0).unwrap().relative_map_inverse();
+    let mut worst: f64 = 0.0;
+    for k in 1..=20 {
+        let t = t1 * k as f64 / 20.0;
+        let xc = lvlh.chief_state_at(t).unwrap();
+        assert!(rel(&xc, &inertial.state_at(t).unwrap()) < 1e-11);
+        let tt = Lvlh::from_chief(model, &xc).unwrap().relative_map();
+        let mapped = tt * inertial.stm_at(t).unwrap() * t0inv;
+        let phi = lvlh.stm_at(t).unwrap();
+        worst = worst.max((scaled(&phi, n) - scaled(&mapped, n)).norm() / scaled(&phi, n).norm());
+    }
+    worst
+}
+
+#[test]
+fn lvlh_stm_equals_the_mapped_inertial_stm() {
+    // Two independent integrations (42 states in LVLH with the plant A(t); 42 inertial states
+    // with the variational equations), rtol 1e-13, two orbits: agree to 1e-10 (scaled norm).
+    let tb = TwoBody::earth();
+    let j2 = J2Gravity::earth();
+    let mut report = vec![];
+    for el in [table1_chief(), chiefs()[1], chiefs()[2]] {
+        let e_k = lvlh_vs_inertial(&tb, &el, 2.0);
+        let e_j = lvlh_vs_inertial(&j2, &el, 2.0);
+        report.push((el.a, el.e, e_k, e_j));
+        assert!(
+            e_k < 1e-10 && e_j < 1e-10,
+            "a {} e {}: Kepler {e_k:.2e}, J2 {e_j:.2e}",
+            el.a,
+            el.e
+        );
+    }
+    println!("Phi_lvlh vs T Phi_in T0^-1 (a, e, Kepler, J2): {report:?}");
+}
+
+#[test]
+fn linearised_stm_agrees_with_nonlinear_truth_to_second_order() {
+    // Table 1 deputy over one orbit: the nonlinear truth (analytic Kepler; J2 integrated at
+    // rtol 1e-13) vs Phi_lvlh x0. The error is second order in the separation: halving the
+    // element differences divides it by ~4 (asserted within 3.6 .. 4.4), and it stays below
+    // (|rho| / r)|rho| times a modest factor.
+    let chief = table1_chief();
+    let t1 = chief.period(MU);
+    let opts = Options::with_tol(TRUTH_TOL, TRUTH_TOL);
+    let x0c = chief.to_state(MU);
+    let tb = TwoBody::earth();
+    let j2 = J2Gravity::earth();
+    let stm_k = propagate_lvlh_stm(&tb, 0.0, &x0c, t1, &opts).unwrap();
+    let stm_j = propagate_lvlh_stm(&j2, 0.0, &x0c, t1, &opts).unwrap();
+    let scale = |d: &DeltaElements, s: f64| DeltaElements {
+        da: d.da * s,
+        de: d.de * s,
+        di: d.di * s,
+        draan: d.draan * s,
+        dargp: d.dargp * s,
+        df: d.df * s,
+    };
+    let worst_err = |d: &DeltaElements, j2_model: bool| -> (f64, f64) {
+        let (truth, x0, stm) = if j2_model {
+            (
+                RelativeTruth::j2(j2, &chief, d, t1, &opts).unwrap(),
+                deputy_lvlh_at_epoch(&j2, &chief, d).unwrap(),
+                &stm_j,
+            )
+        } else {
+            (
+                RelativeTruth::kepler(MU, &chief, d).unwrap(),
+                deputy_lvlh_at_epoch(&tb, &chief, d).unwrap(),
+                &stm_k,
+            )
+        };
+        let (mut worst, mut size): (f64, f64) = (0.0, 0.0);
+        for k in 0..=40 {
+            let t = t1 * k as f64 / 40.0;
+            let xt = truth.deputy_lvlh_at(t).unwrap();
+            let xl = stm.stm_at(t).unwrap() * x0;
+            worst = worst.max((xt - xl).fixed_rows::<3>(0).norm());
+            size = size.max(xt.fixed_rows::<3>(0).norm());
+        }
+        (worst, size)
+    };
+    let d = table1_delta();
+    for j2_model in [false, true] {
+        let (e1, s1) = worst_err(&d, j2_model);
+        let (e2, _) = worst_err(&scale(&d, 0.5), j2_model);
+        let ratio = e1 / e2;
+        println!(
+            "{}: max |rho| {s1:.3} km, linearisation error {e1:.3e} km (half deltas {e2:.3e} km, ratio {ratio:.3})",
+            if j2_model { "J2" } else { "Kepler" }
+        );
+        assert!((3.6..4.4).contains(&ratio), "second order: ratio {ratio}");
+        assert!(e1 < 50.0 * s1 * s1 / chief.a, "error {e1} vs {}", s1 * s1 / chief.a);
+    }
+}
+
+#[test]
+fn kepler_and_j2_truths_agree_at_the_epoch_and_the_chief_follows_kepler() {
+    // Integrated two-body chief of the LVLH STM vs Kepler's equation after one orbit: 1e-6 km
+    // (rtol 1e-13 global error); J2 truth at t = 0 equals the J2 epoch state (round-off).
+    let chief = table1_chief();
+    let t1 = chief.period(MU);
+    let opts = Options::with_tol(TRUTH_TOL, TRUTH_TOL);
+    let stm = propagate_lvlh_stm(&TwoBody::earth(), 0.0, &chief.to_state(MU), t1, &opts).unwrap();
+    let ana = chief.propagate(MU, 0.3 * t1).unwrap().to_state(MU);
+    assert!((stm.chief_state_at(0.3 * t1).unwrap() - ana).fixed_rows::<3>(0).norm() < 1e-6);
+    let j2 = J2Gravity::earth();
+    let d = table1_delta();
+    let truth = RelativeTruth::j2(j2, &chief, &d, t1, &opts).unwrap();
+    let x0 = deputy_lvlh_at_epoch(&j2, &chief, &d).unwrap();
+    assert!((truth.deputy_lvlh_at(0.0).unwrap() - x0).norm() < 1e-12);
+    assert!(truth.chief_frame_at(0.5 * t1).is_ok());
+}

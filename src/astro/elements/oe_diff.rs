@@ -80,7 +80,14 @@ pub fn deputy_lvlh_at_epoch<G: GravityModel + ?Sized>(
 #[derive(Debug, Clone)]
 enum Propagation {
     Analytic(TwoBody),
-    Numerical { model: J2Gravity, chief: Solution<Vec6>, deputy: Solution<Vec6> },
+    Numerical(Box<Numerical>),
+}
+
+#[derive(Debug, Clone)]
+struct Numerical {
+    model: J2Gravity,
+    chief: Solution<Vec6>,
+    deputy: Solution<Vec6>,
 }
 
 /// Nonlinear truth of a chief/deputy pair defined by elements + differences at the epoch.
@@ -119,7 +126,11 @@ impl RelativeTruth {
         Ok(RelativeTruth {
             chief0,
             deputy0,
-            propagation: Propagation::Numerical { model, chief: chief_sol, deputy: deputy_sol },
+            propagation: Propagation::Numerical(Box::new(Numerical {
+                model,
+                chief: chief_sol,
+                deputy: deputy_sol,
+            })),
         })
     }
 
@@ -137,7 +148,7 @@ impl RelativeTruth {
     pub fn model(&self) -> &dyn GravityModel {
         match &self.propagation {
             Propagation::Analytic(m) => m,
-            Propagation::Numerical { model, .. } => model,
+            Propagation::Numerical(n) => &n.model,
         }
     }
 
@@ -145,7 +156,7 @@ impl RelativeTruth {
     pub fn chief_state_at(&self, t: f64) -> Result<Vec6> {
         match &self.propagation {
             Propagation::Analytic(m) => Ok(self.chief0.propagate(m.mu, t)?.to_state(m.mu)),
-            Propagation::Numerical { chief, .. } => chief.state_at(t),
+            Propagation::Numerical(n) => n.chief.state_at(t),
         }
     }
 
@@ -153,7 +164,7 @@ impl RelativeTruth {
     pub fn deputy_state_at(&self, t: f64) -> Result<Vec6> {
         match &self.propagation {
             Propagation::Analytic(m) => Ok(self.deputy0.propagate(m.mu, t)?.to_state(m.mu)),
-            Propagation::Numerical { deputy, .. } => deputy.state_at(t),
+            Propagation::Numerical(n) => n.deputy.state_at(t),
         }
     }
 
