@@ -3,9 +3,12 @@
 
 use nalgebra::{DVector, SVector, Vector2, Vector4};
 use relmo::astro::dynamics::Dynamics;
-use relmo::astro::integrate::{propagate, propagate_stm, solve, Options};
+use relmo::astro::integrate::{
+    propagate, propagate_stm, propagate_stm_with_events, propagate_with_events, solve,
+    solve_with_events, Direction, Options,
+};
 use relmo::astro::{Error, Mat6, Vec6};
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 // ---------------------------------------------------------------------------------------------
 // Test problems
@@ -412,6 +415,167 @@ fn cr3bp_period_with_stm_is_fast() {
     // The target is well under 0.5 ms on an idle core; the bound here leaves room for a shared
     // machine and an unoptimised test build.
     assert!(per_run < 0.05, "{per_run} s per period");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Events
+// ---------------------------------------------------------------------------------------------
+
+/// g = x of the oscillator x = cos t.
+fn position(_t: f64, x: &Vector2<f64>) -> f64 {
+    x[0]
+}
+
+#[test]
+fn first_falling_crossing_of_cos_is_at_half_pi() {
+    let x0 = Vector2::new(1.0, 0.0);
+    let (sol, hits) = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        10.0,
+        position,
+        Direction::Falling,
+        None,
+        &opts(1e-12),
+    )
+    .unwrap();
+    assert_eq!(hits.len(), 2);
+    let err = (hits[0].t - FRAC_PI_2).abs();
+    let err2 = (hits[1].t - 2.5 * PI).abs();
+    println!("falling crossings: t - pi/2 = {err:.1e}, t - 5 pi/2 = {err2:.1e}");
+    // The event time is as accurate as the solution (|g'| = 1): the global error, ~2e-13 at
+    // pi/2 and ~1.4e-12 at 5 pi/2 (it grows along the orbit) at this tolerance.
+    assert!(err < 1e-12 && err2 < 5e-12, "{err:e} {err2:e}");
+    // The root on the interpolant itself is found to round-off: g(event state) ~ 1e-16.
+    for h in &hits {
+        assert!(h.state[0].abs() < 1e-15, "g at the event {:e}", h.state[0]);
+    }
+    assert!((hits[0].state - Vector2::new(0.0, -1.0)).norm() < 1e-12);
+    // Without stop_after the solve runs to t1.
+    assert_eq!(sol.t1(), 10.0);
+}
+
+#[test]
+fn stop_after_truncates_the_solution_at_the_event() {
+    let x0 = Vector2::new(1.0, 0.0);
+    let o = opts(1e-12);
+    let (sol, hits) =
+        solve_with_events(oscillator, 0.0, x0, 10.0, position, Direction::Falling, Some(1), &o)
+            .unwrap();
+    assert_eq!(hits.len(), 1);
+    let te = hits[0].t;
+    assert_eq!(sol.t1(), te);
+    assert_eq!(*sol.step_times().last().unwrap(), te);
+    assert_eq!(*sol.final_state(), hits[0].state);
+    assert!(sol.final_state()[0].abs() < 1e-12);
+    // The span now ends at the event: beyond it is out of span, before it is dense output.
+    assert!(matches!(sol.state_at(te + 1e-3), Err(Error::OutOfSpan { .. })));
+    let t = te - 1e-3;
+    assert!((sol.state_at(t).unwrap() - oscillator_exact(t)).norm() < 1e-12);
+    assert_eq!(sol.state_at(te).unwrap(), hits[0].state);
+
+    // The second crossing of either kind is the rising one at 3 pi / 2.
+    let (sol, hits) =
+        solve_with_events(oscillator, 0.0, x0, 10.0, position, Direction::Either, Some(2), &o)
+            .unwrap();
+    assert_eq!(hits.len(), 2);
+    // Global error ~1e-12 at t = 4.7 (tolerance 1e-12).
+    assert!((sol.t1() - 1.5 * PI).abs() < 5e-12);
+    assert!((sol.final_state() - Vector2::new(0.0, 1.0)).norm() < 5e-12);
+    // Some(0) is meaningless.
+    let r = solve_with_events(oscillator, 0.0, x0, 10.0, position, Direction::Either, Some(0), &o);
+    assert!(matches!(r, Err(Error::InvalidInput { .. })));
+}
+
+#[test]
+fn direction_filters_the_crossings() {
+    let x0 = Vector2::new(1.0, 0.0);
+    let o = opts(1e-12);
+    let t1 = 4.0 * PI + 0.1;
+    let times = |d| {
+        let (_, hits) = solve_with_events(oscillator, 0.0, x0, t1, position, d, None, &o).unwrap();
+        hits.iter().map(|h| h.t).collect::<Vec<_>>()
+    };
+    let close = |a: Vec<f64>, b: &[f64]| {
+        // The global error at tolerance 1e-12 reaches ~2e-12 by t = 4 pi.
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 5e-12)
+    };
+    assert!(close(times(Direction::Falling), &[0.5 * PI, 2.5 * PI]));
+    assert!(close(times(Direction::Rising), &[1.5 * PI, 3.5 * PI]));
+    assert!(close(times(Direction::Either), &[0.5 * PI, 1.5 * PI, 2.5 * PI, 3.5 * PI]));
+}
+
+#[test]
+fn a_zero_at_t0_is_not_a_crossing() {
+    // g = xdot = -sin t is exactly zero at t0 = 0; its first crossing is at pi (rising).
+    let velocity = |_t: f64, x: &Vector2<f64>| x[1];
+    let x0 = Vector2::new(1.0, 0.0);
+    let (_, hits) = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        4.0,
+        velocity,
+        Direction::Either,
+        None,
+        &opts(1e-12),
+    )
+    .unwrap();
+    assert_eq!(hits.len(), 1);
+    assert!((hits[0].t - PI).abs() < 1e-12, "{}", hits[0].t);
+}
+
+#[test]
+fn events_work_backward_in_time() {
+    // From t0 = 0 back to -4: x = cos t falls through zero at t = -pi/2 (the direction is the
+    // sign change along the integration).
+    let x0 = Vector2::new(1.0, 0.0);
+    let o = opts(1e-12);
+    let (sol, hits) =
+        solve_with_events(oscillator, 0.0, x0, -4.0, position, Direction::Falling, Some(1), &o)
+            .unwrap();
+    assert!((hits[0].t + FRAC_PI_2).abs() < 1e-12, "{}", hits[0].t);
+    assert_eq!(sol.t1(), hits[0].t);
+    assert!((sol.state_at(-1.0).unwrap() - oscillator_exact(-1.0)).norm() < 1e-12);
+    assert!(sol.state_at(-2.0).is_err());
+    let (_, rising) =
+        solve_with_events(oscillator, 0.0, x0, -4.0, position, Direction::Rising, None, &o)
+            .unwrap();
+    assert!(rising.is_empty());
+}
+
+#[test]
+fn stm_with_events_stops_at_the_half_period() {
+    // From periapsis (on y = 0, ydot > 0) the first y = 0 crossing is apoapsis at T/2 = pi.
+    let model = TwoBody { mu: 1.0 };
+    let e = 0.7;
+    let x0 = kepler_periapsis(e);
+    let o = opts(1e-12);
+    let y = |_t: f64, x: &Vec6| x[1];
+    let (traj, hits) =
+        propagate_stm_with_events(&model, 0.0, x0, 5.0, y, Direction::Falling, Some(1), &o)
+            .unwrap();
+    assert_eq!(hits.len(), 1);
+    let te = hits[0].t;
+    println!("half period: t - pi = {:.1e}", te - PI);
+    // The event time inherits the solution accuracy, ~1e-12 at this tolerance.
+    assert!((te - PI).abs() < 1e-11, "{te}");
+    assert_eq!(traj.solution.t1(), te);
+    assert_eq!(traj.final_state(), hits[0].state);
+    assert!((traj.final_state()[0] + (1.0 + e)).abs() < 1e-11);
+    // Phi at the event equals an STM run to the event time.
+    let direct = propagate_stm(&model, 0.0, x0, te, &o).unwrap();
+    let rel = (traj.final_stm() - direct.final_stm()).norm() / direct.final_stm().norm();
+    assert!(rel < 1e-10, "STM at event vs direct {rel:e}");
+
+    let (sol, hits6) =
+        propagate_with_events(&model, 0.0, x0, 5.0, y, Direction::Falling, Some(1), &o).unwrap();
+    println!("6-state half period: t - pi = {:.1e}", hits6[0].t - PI);
+    // The 6-state solve takes longer steps (no STM components in the error norm): its position
+    // error ~5e-12 over |ydot| = 0.4 at apoapsis gives 1.4e-11 in the event time.
+    assert!((hits6[0].t - PI).abs() < 3e-11);
+    assert_eq!(sol.t1(), hits6[0].t);
 }
 
 // ---------------------------------------------------------------------------------------------
