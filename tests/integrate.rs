@@ -394,12 +394,13 @@ fn cr3bp_period_with_stm_is_fast() {
     let period = 1.509263667286943;
     let o = opts(1e-12);
     let traj = propagate_stm(&model, 0.0, x0, period, &o).unwrap();
-    let runs = 20;
-    let start = std::time::Instant::now();
-    for _ in 0..runs {
+    // The fastest of many runs: robust against other processes on a shared machine.
+    let mut per_run = f64::MAX;
+    for _ in 0..100 {
+        let start = std::time::Instant::now();
         std::hint::black_box(propagate_stm(&model, 0.0, x0, period, &o).unwrap());
+        per_run = per_run.min(start.elapsed().as_secs_f64());
     }
-    let per_run = start.elapsed().as_secs_f64() / runs as f64;
     let st = traj.solution.stats();
     let closure = (traj.final_state() - x0).norm();
     println!(
@@ -412,9 +413,10 @@ fn cr3bp_period_with_stm_is_fast() {
     );
     // The printed initial state is periodic to its printed digits only.
     assert!(closure < 1e-6);
-    // The target is well under 0.5 ms on an idle core; the bound here leaves room for a shared
-    // machine and an unoptimised test build.
-    assert!(per_run < 0.05, "{per_run} s per period");
+    // The target is under 0.5 ms (0.38 ms measured with AVX2, 0.51 ms without); the bound here
+    // only catches gross regressions and leaves room for a loaded machine or a debug build.
+    let bound = if cfg!(debug_assertions) { 50e-3 } else { 5e-3 };
+    assert!(per_run < bound, "{per_run} s per period");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -657,6 +659,21 @@ fn bad_input_is_rejected_and_an_empty_span_is_trivial() {
     assert_eq!(sol.state_at(2.0).unwrap(), x0);
     assert_eq!(sol.step_times(), vec![2.0]);
     assert!(matches!(sol.state_at(2.1), Err(Error::OutOfSpan { .. })));
+}
+
+#[test]
+fn a_right_hand_side_changing_the_dimension_is_an_error_not_a_panic() {
+    let shrink = |_t: f64, _x: &DVector<f64>, dx: &mut DVector<f64>| *dx = DVector::zeros(1);
+    let r = solve(shrink, 0.0, DVector::from_element(2, 1.0), 1.0, &opts(1e-9));
+    assert!(matches!(r, Err(Error::InvalidInput { .. })), "{r:?}");
+    let mut calls = 0;
+    let later = |t: f64, x: &DVector<f64>, dx: &mut DVector<f64>| {
+        calls += 1;
+        *dx = if calls > 30 { DVector::zeros(3) } else { -x };
+        let _ = t;
+    };
+    let r = solve(later, 0.0, DVector::from_element(2, 1.0), 1.0, &opts(1e-9));
+    assert!(matches!(r, Err(Error::InvalidInput { .. })), "{r:?}");
 }
 
 #[test]

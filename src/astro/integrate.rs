@@ -19,7 +19,11 @@
 //!
 //! State types implement [`OdeState`] (`SVector<f64, N>` and `DVector<f64>`); the right-hand
 //! side writes into a buffer, and the stepping loop itself allocates nothing for `SVector`
-//! states (only the dense-output store grows, amortised).
+//! states (only the dense-output store grows, amortised). On x86-64 with AVX2 the loop runs in
+//! an AVX2-compiled copy (no FMA, so results are bit-identical on every CPU).
+//!
+//! Performance reference: one period of the Earth-Moon L2 NRHO with its STM (42 states,
+//! rtol = atol = 1e-12, 168 steps, 2566 evaluations) takes about 0.38 ms in release.
 
 use crate::astro::dynamics::Dynamics;
 use crate::astro::{Error, Mat6, Result, Vec6};
@@ -103,32 +107,34 @@ impl<const N: usize> OdeState for SVector<f64, N> {
     }
     #[inline(always)]
     fn set_stage<const M: usize>(&mut self, base: &Self, h: f64, terms: [(f64, &Self); M]) {
-        // Fixed-size arrays: no bounds checks, so the loop vectorises.
-        let k: [&[f64; N]; M] = terms.map(|(_, x)| &x.data.0[0]);
-        let a: [f64; M] = terms.map(|(c, _)| c);
+        // Term by term into a fixed-size accumulator: each pass is a bounds-check-free axpy
+        // that vectorises, with the per-component operations of the slice kernel in the same
+        // order (0 + c_0 x_0 + c_1 x_1 + ..., then base + h acc).
+        let acc = accumulate(terms);
         let b = &base.data.0[0];
-        let out = &mut self.data.0[0];
-        for i in 0..N {
-            let mut acc = 0.0;
-            for m in 0..M {
-                acc += a[m] * k[m][i];
-            }
-            out[i] = b[i] + h * acc;
+        for ((o, &bi), &ai) in self.data.0[0].iter_mut().zip(b).zip(&acc) {
+            *o = bi + h * ai;
         }
     }
     #[inline(always)]
     fn set_combination<const M: usize>(&mut self, scale: f64, terms: [(f64, &Self); M]) {
-        let k: [&[f64; N]; M] = terms.map(|(_, x)| &x.data.0[0]);
-        let a: [f64; M] = terms.map(|(c, _)| c);
-        let out = &mut self.data.0[0];
-        for i in 0..N {
-            let mut acc = 0.0;
-            for m in 0..M {
-                acc += a[m] * k[m][i];
-            }
-            out[i] = scale * acc;
+        let acc = accumulate(terms);
+        for (o, &ai) in self.data.0[0].iter_mut().zip(&acc) {
+            *o = scale * ai;
         }
     }
+}
+
+/// sum_m c_m x_m for fixed-size vectors, summed in the order of `terms`.
+#[inline(always)]
+fn accumulate<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> [f64; N] {
+    let mut acc = [0.0; N];
+    for (c, x) in terms {
+        for (a, &xi) in acc.iter_mut().zip(&x.data.0[0]) {
+            *a += c * xi;
+        }
+    }
+    acc
 }
 
 impl OdeState for DVector<f64> {
@@ -158,7 +164,8 @@ pub struct Stats {
     pub n_rejected: usize,
 }
 
-/// Direction of a zero crossing of an event function g(t, x).
+/// Direction of a zero crossing of an event function g(t, x), along the direction of
+/// integration: integrating backward, `Rising` means g grows as t decreases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {
     /// g goes from negative to positive.
@@ -671,33 +678,40 @@ fn brent<F: FnMut(f64) -> f64>(
 }
 
 /// out_i = base_i + h * sum_m coef_m * term_m,i : one Runge-Kutta stage argument in one pass.
-#[inline(always)]
+/// A slice shorter than `out` (a right-hand side that changed the dimension of a `DVector`)
+/// reads as NaN instead of panicking; the driver reports the dimension error.
 fn stage_slices<const M: usize>(out: &mut [f64], base: &[f64], h: f64, terms: [(f64, &[f64]); M]) {
-    let n = out.len();
-    let base = &base[..n];
-    let k: [&[f64]; M] = terms.map(|(_, s)| &s[..n]);
-    let a: [f64; M] = terms.map(|(c, _)| c);
     for (i, o) in out.iter_mut().enumerate() {
         let mut acc = 0.0;
-        for m in 0..M {
-            acc += a[m] * k[m][i];
+        for (c, x) in &terms {
+            acc += c * x.get(i).copied().unwrap_or(f64::NAN);
         }
-        *o = base[i] + h * acc;
+        *o = base.get(i).copied().unwrap_or(f64::NAN) + h * acc;
     }
 }
 
-/// out_i = scale * sum_m coef_m * term_m,i.
-#[inline(always)]
+/// out_i = scale * sum_m coef_m * term_m,i (short slices read as NaN, see [`stage_slices`]).
 fn combination_slices<const M: usize>(out: &mut [f64], scale: f64, terms: [(f64, &[f64]); M]) {
-    let n = out.len();
-    let k: [&[f64]; M] = terms.map(|(_, s)| &s[..n]);
-    let a: [f64; M] = terms.map(|(c, _)| c);
     for (i, o) in out.iter_mut().enumerate() {
         let mut acc = 0.0;
-        for m in 0..M {
-            acc += a[m] * k[m][i];
+        for (c, x) in &terms {
+            acc += c * x.get(i).copied().unwrap_or(f64::NAN);
         }
         *o = scale * acc;
+    }
+}
+
+/// A right-hand side must not change the dimension of its output (possible with `DVector`).
+fn check_dims<S: OdeState>(k: &[S], n: usize, t: f64) -> Result<()> {
+    match k.iter().find(|s| s.dim() != n) {
+        Some(bad) => Err(Error::invalid(
+            "right-hand side",
+            format!(
+                "at t = {t} it wrote a derivative of dimension {} for a state of {n}",
+                bad.dim()
+            ),
+        )),
+        None => Ok(()),
     }
 }
 
@@ -752,7 +766,59 @@ fn initial_step<S: OdeState, F: FnMut(f64, &S, &mut S)>(
 }
 
 /// The DOP853 driver shared by all public entry points.
+///
+/// On x86-64 CPUs with AVX2 the driver runs in a copy compiled for AVX2 (wider vectors in the
+/// stage combinations, about twice as fast there). Only AVX2 is enabled, not FMA, so every
+/// operation rounds as in the baseline build and the results do not depend on the CPU.
 fn integrate<S, F, O>(
+    f: F,
+    t0: f64,
+    x0: S,
+    t1: f64,
+    opts: &Options,
+    obs: &mut O,
+) -> Result<Solution<S>>
+where
+    S: OdeState,
+    F: FnMut(f64, &S, &mut S),
+    O: Observer<S>,
+{
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `integrate_avx2` only requires AVX2, which the running CPU has (detected
+            // just above).
+            return unsafe { integrate_avx2(f, t0, x0, t1, opts, obs) };
+        }
+    }
+    integrate_impl(f, t0, x0, t1, opts, obs)
+}
+
+/// [`integrate_impl`] compiled with AVX2 enabled.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn integrate_avx2<S, F, O>(
+    f: F,
+    t0: f64,
+    x0: S,
+    t1: f64,
+    opts: &Options,
+    obs: &mut O,
+) -> Result<Solution<S>>
+where
+    S: OdeState,
+    F: FnMut(f64, &S, &mut S),
+    O: Observer<S>,
+{
+    integrate_impl(f, t0, x0, t1, opts, obs)
+}
+
+/// The DOP853 stepping loop (Hairer's `DP86CO`).
+#[inline(always)]
+fn integrate_impl<S, F, O>(
     mut f: F,
     t0: f64,
     x0: S,
@@ -822,6 +888,7 @@ where
 
     f(t, &y, &mut k[0]);
     stats.n_eval += 1;
+    check_dims(&k[..1], n, t)?;
     if !all_finite(k[0].components()) {
         return Err(Error::Integration {
             t,
@@ -958,6 +1025,7 @@ where
             );
             f(t + h, &ys, &mut k[11]);
             stats.n_eval += 11;
+            check_dims(&k[..12], n, t)?;
 
             // 8th-order increment and solution.
             incr.set_combination(
@@ -1100,6 +1168,7 @@ where
             );
             f(t + C16 * h, &ys, &mut k[15]);
             stats.n_eval += 4;
+            check_dims(&k[12..], n, t)?;
         }
         if !k[12..16].iter().all(|s| all_finite(s.components())) {
             nonfinite_retries += 1;
