@@ -19,3 +19,21 @@ print("150 m = " + u::m(150) + " km; five times: " + linspace(0, hours(1), 5));
 // Checks compare relmo with a paper's printed number; `relmo run` prints the table at the
 // end and exits 1 if any fails.
 check("pi from deg(180)", deg(180), 3.14159, 1e-5);
+
+// A Keplerian chief (Earth, two-body; add `j2: true` for J2) and the exact LVLH state of a
+// deputy whose elements differ slightly (the Burnett & Schaub Table 1 pair).
+let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: deg(270.001), f: deg(90) });
+print(chief);
+let x0 = chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) });
+print("deputy in LVLH [km, km/s]: " + x0);
+// The linear state transition matrix over one orbit predicts the deputy to second order.
+let miss = (chief.stm(0, chief.period) * x0 - chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) }, chief.period)).norm();
+print("linear prediction after one orbit misses by " + miss + " km");
+
+// The Earth-Moon CR3BP (nondimensional: LU, TU) and the stable L2 halo of the papers.
+let em = cr3bp("earth-moon");
+print(em);
+let halo0 = [1.070065584137696, 0, 0.201560570477268, 0, -0.186035812031924, 0];
+let period = 2.188611244561926;
+print("L2 at x = " + em.lpoint(2)[0] + " LU; halo period " + em.tu_to_days(period) + " d; Jacobi " + em.jacobi(halo0));
+check("halo closes after one period [LU]", (em.propagate(halo0, period) - vec(halo0)).norm(), 0.0, 1e-9);

@@ -387,36 +387,21 @@ fn stm_is_volume_preserving() {
 }
 
 #[test]
-fn cr3bp_period_with_stm_is_fast() {
-    // Earth-Moon L2 southern NRHO (differential-equations example 07), one period.
+fn nrho_period_with_stm_closes() {
+    // Earth-Moon L2 southern NRHO (differential-equations example 07), one period. Speed is
+    // measured by the criterion benchmark `benches/core.rs`, not here.
     let model = Cr3bp { mu: 0.012150585609624 };
     let x0 = Vec6::new(1.021881345465263, 0.0, -0.182, 0.0, -0.102950816739606, 0.0);
     let period = 1.509263667286943;
-    let o = opts(1e-12);
-    let traj = propagate_stm(&model, 0.0, x0, period, &o).unwrap();
-    // The fastest of many runs: robust against other processes on a shared machine.
-    let mut per_run = f64::MAX;
-    for _ in 0..100 {
-        let start = std::time::Instant::now();
-        std::hint::black_box(propagate_stm(&model, 0.0, x0, period, &o).unwrap());
-        per_run = per_run.min(start.elapsed().as_secs_f64());
-    }
-    let st = traj.solution.stats();
+    let traj = propagate_stm(&model, 0.0, x0, period, &opts(1e-12)).unwrap();
     let closure = (traj.final_state() - x0).norm();
+    let st = traj.solution.stats();
     println!(
-        "NRHO period with STM: {:.3} ms per run, {} evals, {} accepted, {} rejected; \
-         |x(T) - x0| = {closure:.1e}",
-        per_run * 1e3,
-        st.n_eval,
-        st.n_accepted,
-        st.n_rejected
+        "NRHO period with STM: {} evals, {} accepted; |x(T) - x0| = {closure:.1e}",
+        st.n_eval, st.n_accepted
     );
     // The printed initial state is periodic to its printed digits only.
     assert!(closure < 1e-6);
-    // The target is under 0.5 ms (0.38 ms measured with AVX2, 0.51 ms without); the bound here
-    // only catches gross regressions and leaves room for a loaded machine or a debug build.
-    let bound = if cfg!(debug_assertions) { 50e-3 } else { 5e-3 };
-    assert!(per_run < bound, "{per_run} s per period");
 }
 
 // ---------------------------------------------------------------------------------------------

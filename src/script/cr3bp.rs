@@ -36,21 +36,37 @@ pub fn register(engine: &mut Engine) {
             let o = Options::new(&opts, "cr3bp", &["mu", "lu", "tu"])?;
             Cr3bpModel::custom(o.number("mu")?, o.number("lu")?, o.number("tu")?).script()
         });
-    getter!(engine, "Cr3bp", "name", "string", "The system's name.", |s: &mut System| { Ok(s.system.name.to_string()) });
-    getter!(engine, "Cr3bp", "mu", "float", "Mass ratio m2 / (m1 + m2).", |s: &mut System| { Ok(s.mu()) });
+    getter!(engine, "Cr3bp", "name", "string", "The system's name.", |s: &mut System| {
+        Ok(s.system.name.to_string())
+    });
+    getter!(engine, "Cr3bp", "mu", "float", "Mass ratio m2 / (m1 + m2).", |s: &mut System| {
+        Ok(s.mu())
+    });
     getter!(engine, "Cr3bp", "lu", "float", "Length unit, km.", |s: &mut System| { Ok(s.lu()) });
     getter!(engine, "Cr3bp", "tu", "float", "Time unit, s.", |s: &mut System| { Ok(s.tu()) });
-    getter!(engine, "Cr3bp", "vu", "float", "Velocity unit LU/TU, km/s.", |s: &mut System| { Ok(s.vu()) });
-    reg!(engine, "lpoint", ["system: Cr3bp", "k: int", "Vec"], "Libration point L1..L5 (rotating frame, LU).",
+    getter!(engine, "Cr3bp", "vu", "float", "Velocity unit LU/TU, km/s.", |s: &mut System| {
+        Ok(s.vu())
+    });
+    reg!(
+        engine,
+        "lpoint",
+        ["system: Cr3bp", "k: int", "Vec"],
+        "Libration point L1..L5 (rotating frame, LU).",
         |s: &mut System, k: INT| {
             if !(1..=5).contains(&k) {
                 return Err(runtime_error(format!("lpoint: k = {k} must be 1..5")));
             }
             let p = s.dynamics.libration_point(k as usize).script()?;
             Ok(Vector::from_slice(p.as_slice()))
-        });
-    reg!(engine, "jacobi", ["system: Cr3bp", "state: Vec", "float"], "Jacobi constant C = 2U - v^2 of a rotating-frame state.",
-        |s: &mut System, x: Dynamic| { Ok(s.dynamics.jacobi(&state_arg(&x, "jacobi: state")?)) });
+        }
+    );
+    reg!(
+        engine,
+        "jacobi",
+        ["system: Cr3bp", "state: Vec", "float"],
+        "Jacobi constant C = 2U - v^2 of a rotating-frame state.",
+        |s: &mut System, x: Dynamic| { Ok(s.dynamics.jacobi(&state_arg(&x, "jacobi: state")?)) }
+    );
     reg!(engine, "propagate", ["system: Cr3bp", "state: Vec", "t: float", "Vec"],
         "Propagate a rotating-frame state by t TU (negative: backward), DOP853 at rtol = atol = 1e-12.",
         |s: &mut System, x: Dynamic, t: Dynamic| {
@@ -75,16 +91,48 @@ pub fn register(engine: &mut Engine) {
                 })
                 .collect::<RhaiResult<Array>>()
         });
-    reg!(engine, "to_km", ["system: Cr3bp", "state: Vec", "Vec"], "A nondimensional state in km and km/s.",
-        |s: &mut System, x: Dynamic| { Ok(Vector::from_slice(s.state_to_km(&state_arg(&x, "to_km: state")?).as_slice())) });
-    reg!(engine, "from_km", ["system: Cr3bp", "state: Vec", "Vec"], "A state in km and km/s made nondimensional.",
-        |s: &mut System, x: Dynamic| { Ok(Vector::from_slice(s.state_from_km(&state_arg(&x, "from_km: state")?).as_slice())) });
-    reg!(engine, "tu_to_days", ["system: Cr3bp", "t: float", "float"], "TU to days.",
-        |s: &mut System, t: Dynamic| { Ok(s.tu_to_days(number(&t, "tu_to_days")?)) });
-    reg!(engine, "days_to_tu", ["system: Cr3bp", "days: float", "float"], "Days to TU.",
-        |s: &mut System, d: Dynamic| { Ok(s.days_to_tu(number(&d, "days_to_tu")?)) });
-    reg!(engine, "to_string", ["system: Cr3bp", "string"], "Readable summary.", |s: &mut System| { Ok(describe(s)) });
-    reg!(engine, "to_debug", ["system: Cr3bp", "string"], "Readable summary.", |s: &mut System| { Ok(describe(s)) });
+    reg!(
+        engine,
+        "to_km",
+        ["system: Cr3bp", "state: Vec", "Vec"],
+        "A nondimensional state in km and km/s.",
+        |s: &mut System, x: Dynamic| {
+            Ok(Vector::from_slice(s.state_to_km(&state_arg(&x, "to_km: state")?).as_slice()))
+        }
+    );
+    reg!(
+        engine,
+        "from_km",
+        ["system: Cr3bp", "state: Vec", "Vec"],
+        "A state in km and km/s made nondimensional.",
+        |s: &mut System, x: Dynamic| {
+            Ok(Vector::from_slice(s.state_from_km(&state_arg(&x, "from_km: state")?).as_slice()))
+        }
+    );
+    reg!(
+        engine,
+        "tu_to_days",
+        ["system: Cr3bp", "t: float", "float"],
+        "TU to days.",
+        |s: &mut System, t: Dynamic| { Ok(s.tu_to_days(number(&t, "tu_to_days")?)) }
+    );
+    reg!(
+        engine,
+        "days_to_tu",
+        ["system: Cr3bp", "days: float", "float"],
+        "Days to TU.",
+        |s: &mut System, d: Dynamic| { Ok(s.days_to_tu(number(&d, "days_to_tu")?)) }
+    );
+    reg!(
+        engine,
+        "to_string",
+        ["system: Cr3bp", "string"],
+        "Readable summary.",
+        |s: &mut System| { Ok(describe(s)) }
+    );
+    reg!(engine, "to_debug", ["system: Cr3bp", "string"], "Readable summary.", |s: &mut System| {
+        Ok(describe(s))
+    });
 }
 
 fn describe(s: &System) -> String {

@@ -253,6 +253,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::vecmat::register(engine);
     super::units::register(engine);
     super::cr3bp::register(engine);
+    super::kepler::register(engine);
     register_checks(engine, session);
 }
 

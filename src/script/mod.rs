@@ -9,6 +9,7 @@
 //! | [`vecmat`] | `Vec` and `Mat` |
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
+//! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -40,7 +41,9 @@ macro_rules! getter {
         rhai::FuncRegistration::new_getter($prop)
             .with_params_info([concat!("self: ", $owner), $ret])
             .with_comments([concat!("/// ", $doc)])
-            .register_into_engine($engine, move |$s: $t| $crate::script::errors::guard($prop, || $body));
+            .register_into_engine($engine, move |$s: $t| {
+                $crate::script::errors::guard($prop, || $body)
+            });
     }};
 }
 
@@ -49,6 +52,7 @@ pub mod checks;
 pub mod cr3bp;
 pub mod engine;
 pub mod errors;
+pub mod kepler;
 pub mod resolver;
 pub mod units;
 pub mod vecmat;

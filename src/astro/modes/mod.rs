@@ -78,7 +78,9 @@ pub fn solve(psi: &Mat6, x: &Vec6, t: f64) -> Result<Vec6> {
     if !cond.is_finite() || cond > 1e14 {
         return Err(Error::Singular {
             what: "fundamental-solution matrix",
-            reason: format!("Psi(t = {t}) has condition number {cond:.3e}; the modes are not independent"),
+            reason: format!(
+                "Psi(t = {t}) has condition number {cond:.3e}; the modes are not independent"
+            ),
         });
     }
     psi.lu().solve(x).ok_or_else(|| Error::Singular {
@@ -89,10 +91,14 @@ pub fn solve(psi: &Mat6, x: &Vec6, t: f64) -> Result<Vec6> {
 
 /// Largest position norm of each mode over one period from the epoch, sampled on `samples`
 /// points and refined by golden-section search around the best sample (B&S Eq. 26).
-pub fn max_position_norms<F: FundamentalSolutions + ?Sized>(modes: &F, samples: usize) -> Result<Vec6> {
+pub fn max_position_norms<F: FundamentalSolutions + ?Sized>(
+    modes: &F,
+    samples: usize,
+) -> Result<Vec6> {
     let (t0, period) = (modes.epoch(), modes.period());
     let n = samples.max(8);
-    let norm_of = |t: f64, i: usize| -> Result<f64> { Ok(modes.psi(t)?.fixed_view::<3, 1>(0, i).norm()) };
+    let norm_of =
+        |t: f64, i: usize| -> Result<f64> { Ok(modes.psi(t)?.fixed_view::<3, 1>(0, i).norm()) };
     let mut grid = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let t = t0 + period * k as f64 / n as f64;
@@ -126,7 +132,8 @@ pub fn max_position_norms<F: FundamentalSolutions + ?Sized>(modes: &F, samples: 
                 fd = norm_of(d, i)?;
             }
         }
-        let sampled = grid.iter().map(|(_, p)| p.fixed_view::<3, 1>(0, i).norm()).fold(0.0, f64::max);
+        let sampled =
+            grid.iter().map(|(_, p)| p.fixed_view::<3, 1>(0, i).norm()).fold(0.0, f64::max);
         out[i] = sampled.max(fc).max(fd);
     }
     Ok(out)

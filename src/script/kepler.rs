@@ -1,0 +1,243 @@
+//! `kepler(#{...})`: a Keplerian (optionally J2-perturbed) chief orbit with its period, states,
+//! exact deputies from element differences, and the LVLH linear STM.
+
+use super::args::{number, Options};
+use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::vecmat::{Matrix, Vector};
+use crate::astro::constants::{self, Body};
+use crate::astro::dynamics::j2::J2Gravity;
+use crate::astro::dynamics::relative::{propagate_lvlh_stm, GravityModel};
+use crate::astro::dynamics::twobody::TwoBody;
+use crate::astro::elements::oe_diff::{
+    deputy_lvlh_at_epoch, DeltaElements, RelativeTruth, TRUTH_TOL,
+};
+use crate::astro::integrate::{propagate, Options as IntegrationOptions};
+use crate::astro::kepler::Elements;
+use crate::astro::{Result, Vec6};
+use nalgebra::DMatrix;
+use rhai::{Dynamic, Engine, Map};
+
+/// The script type `Kepler`: a chief orbit about a body, two-body or with J2.
+#[derive(Debug, Clone)]
+pub struct KeplerChief {
+    /// Osculating elements at the epoch (t = 0).
+    pub elements: Elements,
+    /// The central body.
+    pub body: Body,
+    /// Whether J2 perturbs the motion.
+    pub j2: bool,
+}
+
+impl KeplerChief {
+    /// The gravity model of the chief.
+    pub fn model(&self) -> Box<dyn GravityModel> {
+        if self.j2 {
+            Box::new(J2Gravity::of_body(&self.body))
+        } else {
+            Box::new(TwoBody::new(self.body.mu))
+        }
+    }
+
+    /// Inertial state at t seconds after the epoch.
+    pub fn state_at(&self, t: f64) -> Result<Vec6> {
+        let mu = self.body.mu;
+        if self.j2 {
+            let sol = propagate(
+                &J2Gravity::of_body(&self.body),
+                0.0,
+                self.elements.to_state(mu),
+                t,
+                &IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL),
+            )?;
+            Ok(*sol.final_state())
+        } else {
+            Ok(self.elements.propagate(mu, t)?.to_state(mu))
+        }
+    }
+
+    /// The nonlinear truth for a deputy offset by `delta`, valid on [0, t_end].
+    pub fn truth(&self, delta: &DeltaElements, t_end: f64) -> Result<RelativeTruth> {
+        if self.j2 {
+            let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
+            RelativeTruth::j2(J2Gravity::of_body(&self.body), &self.elements, delta, t_end, &opts)
+        } else {
+            RelativeTruth::kepler(self.body.mu, &self.elements, delta)
+        }
+    }
+}
+
+fn delta_from(map: &Map) -> RhaiResult<DeltaElements> {
+    let o = Options::new(map, "deputy", &["da", "de", "di", "draan", "dargp", "df"])?;
+    DeltaElements::new(
+        o.number_or("da", 0.0)?,
+        o.number_or("de", 0.0)?,
+        o.number_or("di", 0.0)?,
+        o.number_or("draan", 0.0)?,
+        o.number_or("dargp", 0.0)?,
+        o.number_or("df", 0.0)?,
+    )
+    .script()
+}
+
+fn vec6(x: &Vec6) -> Vector {
+    Vector::from_slice(x.as_slice())
+}
+
+/// Register `kepler(...)` and the `Kepler` type.
+pub fn register(engine: &mut Engine) {
+    engine.register_type_with_name::<KeplerChief>("Kepler");
+    reg!(engine, "kepler", ["elements: map", "Kepler"],
+        "A chief orbit from elements: `kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion.",
+        |map: Map| {
+            let o = Options::new(&map, "kepler", &["a", "e", "i", "raan", "argp", "f", "body", "j2"])?;
+            let name = o.string_or("body", "earth")?;
+            let body = constants::body(&name).ok_or_else(|| {
+                let known: Vec<&str> = constants::BODIES.iter().map(|b| b.name).collect();
+                runtime_error(format!("kepler: unknown body \"{name}\" (known: {})", known.join(", ")))
+            })?;
+            let elements = Elements::new(
+                o.number("a")?,
+                o.number("e")?,
+                o.number("i")?,
+                o.number_or("raan", 0.0)?,
+                o.number_or("argp", 0.0)?,
+                o.number_or("f", 0.0)?,
+            )
+            .script()?;
+            Ok(KeplerChief { elements, body, j2: o.bool_or("j2", false)? })
+        });
+    getter!(
+        engine,
+        "Kepler",
+        "period",
+        "float",
+        "Orbital period, s (of the osculating epoch elements).",
+        |c: &mut KeplerChief| { Ok(c.elements.period(c.body.mu)) }
+    );
+    getter!(
+        engine,
+        "Kepler",
+        "mean_motion",
+        "float",
+        "Mean motion, rad/s.",
+        |c: &mut KeplerChief| { Ok(c.elements.mean_motion(c.body.mu)) }
+    );
+    getter!(engine, "Kepler", "a", "float", "Semi-major axis, km.", |c: &mut KeplerChief| {
+        Ok(c.elements.a)
+    });
+    getter!(engine, "Kepler", "e", "float", "Eccentricity.", |c: &mut KeplerChief| {
+        Ok(c.elements.e)
+    });
+    getter!(engine, "Kepler", "i", "float", "Inclination, rad.", |c: &mut KeplerChief| {
+        Ok(c.elements.i)
+    });
+    getter!(
+        engine,
+        "Kepler",
+        "raan",
+        "float",
+        "Right ascension of the ascending node, rad.",
+        |c: &mut KeplerChief| { Ok(c.elements.raan) }
+    );
+    getter!(
+        engine,
+        "Kepler",
+        "argp",
+        "float",
+        "Argument of periapsis, rad.",
+        |c: &mut KeplerChief| { Ok(c.elements.argp) }
+    );
+    getter!(
+        engine,
+        "Kepler",
+        "f",
+        "float",
+        "True anomaly at the epoch, rad.",
+        |c: &mut KeplerChief| { Ok(c.elements.f) }
+    );
+    getter!(
+        engine,
+        "Kepler",
+        "mu",
+        "float",
+        "Gravitational parameter of the body, km^3/s^2.",
+        |c: &mut KeplerChief| { Ok(c.body.mu) }
+    );
+    getter!(
+        engine,
+        "Kepler",
+        "j2",
+        "bool",
+        "Whether J2 perturbs the chief.",
+        |c: &mut KeplerChief| { Ok(c.j2) }
+    );
+    getter!(
+        engine,
+        "Kepler",
+        "state0",
+        "Vec",
+        "Inertial state at the epoch [km, km/s].",
+        |c: &mut KeplerChief| { Ok(vec6(&c.elements.to_state(c.body.mu))) }
+    );
+    reg!(
+        engine,
+        "state_at",
+        ["chief: Kepler", "t: float", "Vec"],
+        "Inertial chief state t seconds after the epoch (Kepler's equation, or DOP853 with J2).",
+        |c: &mut KeplerChief, t: Dynamic| {
+            c.state_at(number(&t, "state_at: t")?).script().map(|x| vec6(&x))
+        }
+    );
+    reg!(engine, "deputy", ["chief: Kepler", "delta: map", "Vec"],
+        "Exact (nonlinear) LVLH state [km, km/s] of a deputy whose elements differ by `#{ da, de, di, draan, dargp, df }` (df: true anomaly), at the epoch.",
+        |c: &mut KeplerChief, delta: Map| {
+            let d = delta_from(&delta)?;
+            deputy_lvlh_at_epoch(c.model().as_ref(), &c.elements, &d).script().map(|x| vec6(&x))
+        });
+    reg!(engine, "deputy", ["chief: Kepler", "delta: map", "t: float", "Vec"],
+        "Exact LVLH state of the deputy t seconds after the epoch, both orbits propagated (two-body or J2).",
+        |c: &mut KeplerChief, delta: Map, t: Dynamic| {
+            let d = delta_from(&delta)?;
+            let t = number(&t, "deputy: t")?;
+            c.truth(&d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(|x| vec6(&x))
+        });
+    reg!(engine, "stm", ["chief: Kepler", "t0: float", "t: float", "Mat"],
+        "The LVLH linear state transition matrix Phi(t, t0) of relative motion about this chief (with J2 if the chief has it).",
+        |c: &mut KeplerChief, t0: Dynamic, t: Dynamic| {
+            let (t0, t) = (number(&t0, "stm: t0")?, number(&t, "stm: t")?);
+            let chief0 = c.state_at(t0).script()?;
+            let stm = propagate_lvlh_stm(c.model().as_ref(), t0, &chief0, t, &IntegrationOptions::default()).script()?;
+            let phi = stm.final_stm();
+            Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| phi[(i, j)])))
+        });
+    reg!(
+        engine,
+        "to_string",
+        ["chief: Kepler", "string"],
+        "Readable summary.",
+        |c: &mut KeplerChief| { Ok(describe(c)) }
+    );
+    reg!(
+        engine,
+        "to_debug",
+        ["chief: Kepler", "string"],
+        "Readable summary.",
+        |c: &mut KeplerChief| { Ok(describe(c)) }
+    );
+}
+
+fn describe(c: &KeplerChief) -> String {
+    let el = &c.elements;
+    format!(
+        "Kepler chief about {}{}: a = {} km, e = {}, i = {} deg, raan = {} deg, argp = {} deg, f = {} deg; period = {} s",
+        c.body.name,
+        if c.j2 { " with J2" } else { "" },
+        super::checks::fmt_num(el.a),
+        super::checks::fmt_num(el.e),
+        super::checks::fmt_num(el.i.to_degrees()),
+        super::checks::fmt_num(el.raan.to_degrees()),
+        super::checks::fmt_num(el.argp.to_degrees()),
+        super::checks::fmt_num(el.f.to_degrees()),
+        super::checks::fmt_num(el.period(c.body.mu)),
+    )
+}
