@@ -14,6 +14,12 @@ const HALO_X0: [f64; 6] = [1.070065584137696, 0.0, 0.201560570477268, 0.0, -0.18
 const HALO_T: f64 = 2.188611244561926;
 const EM_MU: f64 = 0.012150585609624;
 
+/// The Table 1 chief of B&S: a 8600 km, e 0.2, i 25 deg, argp 270.001 deg, f 90 deg.
+fn table1_chief() -> Elements {
+    Elements::new(8600.0, 0.2, 25f64.to_radians(), 0.0, 270.001f64.to_radians(), 90f64.to_radians())
+        .expect("valid elements")
+}
+
 /// The 42-state variational right-hand side, as the integrator evaluates it.
 fn stm_rhs<D: Dynamics>(model: &D, x: &Vec6, phi: &Mat6) -> (Vec6, Mat6) {
     (model.derivative(0.0, x), model.jacobian(0.0, x) * phi)
@@ -21,7 +27,7 @@ fn stm_rhs<D: Dynamics>(model: &D, x: &Vec6, phi: &Mat6) -> (Vec6, Mat6) {
 
 fn rhs(c: &mut Criterion) {
     let two = TwoBody::earth();
-    let x = Elements::new(8600.0, 0.2, 0.4363, 0.0, 4.7124, 1.5708).unwrap().to_state(two.mu);
+    let x = table1_chief().unwrap().to_state(two.mu);
     let phi = Mat6::identity();
     c.bench_function("rhs two-body + STM (42 states)", |b| {
         b.iter(|| stm_rhs(black_box(&two), black_box(&x), black_box(&phi)))
@@ -36,7 +42,7 @@ fn rhs(c: &mut Criterion) {
 
 fn orbits(c: &mut Criterion) {
     let two = TwoBody::earth();
-    let el = Elements::new(8600.0, 0.2, 0.4363, 0.0, 4.7124, 1.5708).unwrap();
+    let el = table1_chief().unwrap();
     let (x0, period) = (el.to_state(two.mu), el.period(two.mu));
     let opts = Options::default();
     c.bench_function("one Keplerian orbit with STM, 1e-12", |b| {
