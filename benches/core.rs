@@ -27,7 +27,7 @@ fn stm_rhs<D: Dynamics>(model: &D, x: &Vec6, phi: &Mat6) -> (Vec6, Mat6) {
 
 fn rhs(c: &mut Criterion) {
     let two = TwoBody::earth();
-    let x = table1_chief().unwrap().to_state(two.mu);
+    let x = table1_chief().to_state(two.mu);
     let phi = Mat6::identity();
     c.bench_function("rhs two-body + STM (42 states)", |b| {
         b.iter(|| stm_rhs(black_box(&two), black_box(&x), black_box(&phi)))
@@ -42,7 +42,7 @@ fn rhs(c: &mut Criterion) {
 
 fn orbits(c: &mut Criterion) {
     let two = TwoBody::earth();
-    let el = table1_chief().unwrap();
+    let el = table1_chief();
     let (x0, period) = (el.to_state(two.mu), el.period(two.mu));
     let opts = Options::default();
     c.bench_function("one Keplerian orbit with STM, 1e-12", |b| {

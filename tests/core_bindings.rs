@@ -28,9 +28,9 @@ fn kepler_period_and_states() {
     assert!(back < 1e-8, "{back}");
     // With J2 the orbit does not close after one osculating period (nodal regression,
     // apsidal drift): the miss is kilometres, not round-off.
-    let j2 = float(&format!(
-        "let c = kepler(#{{ a: 8600, e: 0.2, i: deg(25), argp: deg(270.001), f: deg(90), j2: true }}); (c.state_at(c.period) - c.state0).norm()"
-    ));
+    let j2 = float(
+        "let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), argp: deg(270.001), f: deg(90), j2: true }); (c.state_at(c.period) - c.state0).norm()",
+    );
     assert!(j2 > 1.0 && j2 < 200.0, "{j2}");
 }
 
