@@ -32,6 +32,9 @@ pub fn vector(value: &Dynamic, what: &str) -> RhaiResult<DVector<f64>> {
     if let Some(v) = value.clone().try_cast::<Vector>() {
         return Ok(v.0);
     }
+    if let Some(c) = value.clone().try_cast::<super::modes::ModalConstants>() {
+        return Ok(DVector::from_column_slice(c.c.as_slice()));
+    }
     if let Some(arr) = value.clone().try_cast::<rhai::Array>() {
         let xs = arr
             .iter()

@@ -254,6 +254,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::units::register(engine);
     super::cr3bp::register(engine);
     super::kepler::register(engine);
+    super::modes::register(engine);
     register_checks(engine, session);
 }
 

@@ -10,6 +10,7 @@
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
+//! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -53,6 +54,7 @@ pub mod cr3bp;
 pub mod engine;
 pub mod errors;
 pub mod kepler;
+pub mod modes;
 pub mod resolver;
 pub mod units;
 pub mod vecmat;

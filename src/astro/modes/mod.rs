@@ -60,6 +60,16 @@ pub trait FundamentalSolutions {
     /// The frame of the relative state ("LVLH" or "rotating").
     fn frame(&self) -> &'static str;
 
+    /// Characteristic frequencies of the oscillatory modes (rad per time unit), if known.
+    fn frequencies(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// Eigenvalues (re, im) behind the modes (e.g. Floquet multipliers), if any.
+    fn eigenvalues(&self) -> Vec<(f64, f64)> {
+        Vec::new()
+    }
+
     /// Modal constants c of the relative state x at time t: Psi(t) c = x.
     fn constants(&self, x: &Vec6, t: f64) -> Result<Vec6> {
         solve(&self.psi(t)?, x, t)
@@ -186,5 +196,11 @@ impl<F: FundamentalSolutions> FundamentalSolutions for Normalized<F> {
     }
     fn frame(&self) -> &'static str {
         self.inner.frame()
+    }
+    fn frequencies(&self) -> Vec<f64> {
+        self.inner.frequencies()
+    }
+    fn eigenvalues(&self) -> Vec<(f64, f64)> {
+        self.inner.eigenvalues()
     }
 }

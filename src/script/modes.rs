@@ -1,0 +1,318 @@
+//! The script types `Modes` (any set of fundamental solutions: CW, Keplerian, Floquet) and
+//! `ModalConstants` (c, 0-based: `c[0]` is c1). Constructors live with their chiefs
+//! (`chief.modes()`, `orbit.modes()`); everything here works for every kind of modes.
+
+use super::args::{number, vector};
+use super::checks::fmt_num;
+use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::vecmat::{Matrix, Vector};
+use crate::astro::modes::FundamentalSolutions;
+use crate::astro::Vec6;
+use nalgebra::DMatrix;
+use rhai::{Array, Dynamic, Engine, INT};
+use std::fmt;
+use std::rc::Rc;
+
+/// A set of six modes as scripts see it.
+#[derive(Clone)]
+pub struct Modes {
+    /// The fundamental solutions.
+    pub inner: Rc<dyn FundamentalSolutions>,
+    /// What they are ("spherical Keplerian modes, normalised").
+    pub label: String,
+    /// Length unit of positions and of normalised constants ("km" or "LU").
+    pub length_unit: &'static str,
+    /// Time unit ("s" or "TU").
+    pub time_unit: &'static str,
+}
+
+impl Modes {
+    /// Wrap a set of fundamental solutions.
+    pub fn new(
+        inner: Rc<dyn FundamentalSolutions>,
+        label: impl Into<String>,
+        length_unit: &'static str,
+        time_unit: &'static str,
+    ) -> Self {
+        Modes { inner, label: label.into(), length_unit, time_unit }
+    }
+
+    /// Constants as the script type.
+    pub fn wrap(&self, c: Vec6) -> ModalConstants {
+        ModalConstants { c, names: self.inner.names(), unit: self.length_unit }
+    }
+}
+
+impl fmt::Debug for Modes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Modes({})", self.label)
+    }
+}
+
+impl fmt::Display for Modes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let m = &self.inner;
+        write!(
+            f,
+            "Modes: {} ({} frame, period {} {}, epoch {} {})",
+            self.label,
+            m.frame(),
+            fmt_num(m.period()),
+            self.time_unit,
+            fmt_num(m.epoch()),
+            self.time_unit
+        )?;
+        let freqs = m.frequencies();
+        for (k, (kind, name)) in m.kinds().iter().zip(m.names()).enumerate() {
+            write!(f, "\n  mode {}: {:<9} {}", k + 1, kind.name(), name)?;
+        }
+        if !freqs.is_empty() {
+            let fs: Vec<String> = freqs.iter().map(|w| fmt_num(*w)).collect();
+            write!(f, "\n  frequencies: {} rad/{}", fs.join(", "), self.time_unit)?;
+        }
+        Ok(())
+    }
+}
+
+/// Modal constants c: indexable (`c[0]` is c1), printed with the mode names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalConstants {
+    /// The values.
+    pub c: Vec6,
+    /// Names of the modes they weigh.
+    pub names: [&'static str; 6],
+    /// Unit ("km" when normalised about a Keplerian chief).
+    pub unit: &'static str,
+}
+
+impl fmt::Display for ModalConstants {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let vals: Vec<String> = self.c.iter().map(|x| fmt_num(*x)).collect();
+        write!(f, "c = ({})", vals.join(", "))?;
+        if !self.unit.is_empty() {
+            write!(f, " {}", self.unit)?;
+        }
+        Ok(())
+    }
+}
+
+fn mat6(m: &crate::astro::Mat6) -> Matrix {
+    Matrix(DMatrix::from_fn(6, 6, |i, j| m[(i, j)]))
+}
+
+fn vec6(x: &Vec6) -> Vector {
+    Vector::from_slice(x.as_slice())
+}
+
+/// A 6-vector of constants or a state from a `ModalConstants`, `Vec` or array.
+pub fn six(value: &Dynamic, what: &str) -> RhaiResult<Vec6> {
+    if let Some(c) = value.clone().try_cast::<ModalConstants>() {
+        return Ok(c.c);
+    }
+    let v = vector(value, what)?;
+    if v.len() != 6 {
+        return Err(runtime_error(format!("{what} must have 6 components, got {}", v.len())));
+    }
+    Ok(Vec6::from_iterator(v.iter().copied()))
+}
+
+fn index(i: INT) -> RhaiResult<usize> {
+    if (0..6).contains(&i) {
+        Ok(i as usize)
+    } else {
+        Err(runtime_error(format!("modal constant index {i} out of range: c[0] is c1, c[5] is c6")))
+    }
+}
+
+/// Register `Modes` and `ModalConstants`.
+pub fn register(engine: &mut Engine) {
+    engine.register_type_with_name::<Modes>("Modes");
+    engine.register_type_with_name::<ModalConstants>("ModalConstants");
+
+    reg!(
+        engine,
+        "psi",
+        ["modes: Modes", "t: float", "Mat"],
+        "Psi(t): the 6x6 matrix whose column k-1 is mode k at time t.",
+        |m: &mut Modes, t: Dynamic| {
+            m.inner.psi(number(&t, "psi: t")?).script().map(|p| mat6(&p))
+        }
+    );
+    reg!(
+        engine,
+        "constants",
+        ["modes: Modes", "x: Vec", "ModalConstants"],
+        "Modal constants of the relative state x at the epoch.",
+        |m: &mut Modes, x: Dynamic| {
+            let x = six(&x, "constants: x")?;
+            m.inner.constants(&x, m.inner.epoch()).script().map(|c| m.wrap(c))
+        }
+    );
+    reg!(
+        engine,
+        "constants",
+        ["modes: Modes", "x: Vec", "t: float", "ModalConstants"],
+        "Modal constants of the relative state x at time t: Psi(t) c = x.",
+        |m: &mut Modes, x: Dynamic, t: Dynamic| {
+            let x = six(&x, "constants: x")?;
+            m.inner.constants(&x, number(&t, "constants: t")?).script().map(|c| m.wrap(c))
+        }
+    );
+    reg!(
+        engine,
+        "state",
+        ["modes: Modes", "c: ModalConstants|Vec", "t: float", "Vec"],
+        "The relative state x(t) = Psi(t) c.",
+        |m: &mut Modes, c: Dynamic, t: Dynamic| {
+            let c = six(&c, "state: c")?;
+            m.inner.state(&c, number(&t, "state: t")?).script().map(|x| vec6(&x))
+        }
+    );
+    reg!(
+        engine,
+        "mode",
+        ["modes: Modes", "k: int", "t: float", "Vec"],
+        "Mode k (1..6, numbered as in the papers) at time t.",
+        |m: &mut Modes, k: INT, t: Dynamic| {
+            if !(1..=6).contains(&k) {
+                return Err(runtime_error(format!(
+                    "mode: k = {k} must be 1..6 (modes are numbered as in the papers)"
+                )));
+            }
+            let p = m.inner.psi(number(&t, "mode: t")?).script()?;
+            Ok(vec6(&p.column(k as usize - 1).into_owned()))
+        }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "kinds",
+        "array",
+        "Kind of each mode: trivial, drift, center, stable or unstable.",
+        |m: &mut Modes| {
+            Ok(m.inner
+                .kinds()
+                .iter()
+                .map(|k| Dynamic::from(k.name().to_string()))
+                .collect::<Array>())
+        }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "names",
+        "array",
+        "Descriptive name of each mode.",
+        |m: &mut Modes| {
+            Ok(m.inner.names().iter().map(|n| Dynamic::from(n.to_string())).collect::<Array>())
+        }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "period",
+        "float",
+        "The chief's period (s, or TU in the CR3BP).",
+        |m: &mut Modes| { Ok(m.inner.period()) }
+    );
+    getter!(engine, "Modes", "epoch", "float", "The modes' epoch t0.", |m: &mut Modes| {
+        Ok(m.inner.epoch())
+    });
+    getter!(
+        engine,
+        "Modes",
+        "frame",
+        "string",
+        "Frame of the relative states (LVLH or rotating).",
+        |m: &mut Modes| { Ok(m.inner.frame().to_string()) }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "frequencies",
+        "array",
+        "Frequencies of the oscillatory modes (rad per time unit).",
+        |m: &mut Modes| {
+            Ok(m.inner.frequencies().into_iter().map(Dynamic::from_float).collect::<Array>())
+        }
+    );
+    reg!(engine, "to_string", ["modes: Modes", "string"], "Readable summary.", |m: &mut Modes| {
+        Ok(m.to_string())
+    });
+    reg!(engine, "to_debug", ["modes: Modes", "string"], "Readable summary.", |m: &mut Modes| {
+        Ok(m.to_string())
+    });
+
+    engine.register_indexer_get(|c: &mut ModalConstants, i: INT| -> RhaiResult<f64> {
+        Ok(c.c[index(i)?])
+    });
+    engine.register_indexer_set(|c: &mut ModalConstants, i: INT, x: f64| -> RhaiResult<()> {
+        c.c[index(i)?] = x;
+        Ok(())
+    });
+    engine.register_indexer_set(|c: &mut ModalConstants, i: INT, x: INT| -> RhaiResult<()> {
+        c.c[index(i)?] = x as f64;
+        Ok(())
+    });
+    reg!(
+        engine,
+        "to_vec",
+        ["c: ModalConstants", "Vec"],
+        "The constants as a Vec.",
+        |c: &mut ModalConstants| { Ok(vec6(&c.c)) }
+    );
+    reg!(
+        engine,
+        "to_array",
+        ["c: ModalConstants", "array"],
+        "The constants as an array.",
+        |c: &mut ModalConstants| {
+            Ok(c.c.iter().map(|x| Dynamic::from_float(*x)).collect::<Array>())
+        }
+    );
+    reg!(
+        engine,
+        "norm",
+        ["c: ModalConstants", "float"],
+        "Euclidean norm of c.",
+        |c: &mut ModalConstants| { Ok(c.c.norm()) }
+    );
+    reg!(engine, "len", ["c: ModalConstants", "int"], "Always 6.", |_c: &mut ModalConstants| {
+        Ok(6 as INT)
+    });
+    reg!(
+        engine,
+        "to_string",
+        ["c: ModalConstants", "string"],
+        "Readable text.",
+        |c: &mut ModalConstants| { Ok(c.to_string()) }
+    );
+    reg!(
+        engine,
+        "to_debug",
+        ["c: ModalConstants", "string"],
+        "Readable text.",
+        |c: &mut ModalConstants| { Ok(c.to_string()) }
+    );
+    engine.register_fn("+", |a: &mut ModalConstants, b: Dynamic| -> RhaiResult<ModalConstants> {
+        Ok(ModalConstants { c: a.c + six(&b, "ModalConstants + x")?, ..a.clone() })
+    });
+    engine.register_fn("-", |a: &mut ModalConstants, b: Dynamic| -> RhaiResult<ModalConstants> {
+        Ok(ModalConstants { c: a.c - six(&b, "ModalConstants - x")?, ..a.clone() })
+    });
+    engine.register_fn("*", |a: &mut ModalConstants, s: f64| ModalConstants {
+        c: a.c * s,
+        ..a.clone()
+    });
+    engine.register_fn("*", |a: &mut ModalConstants, s: INT| ModalConstants {
+        c: a.c * s as f64,
+        ..a.clone()
+    });
+    engine.register_fn("*", |s: f64, a: ModalConstants| ModalConstants { c: a.c * s, ..a });
+    engine.register_fn("*", |s: INT, a: ModalConstants| ModalConstants { c: a.c * s as f64, ..a });
+    engine.register_fn("/", |a: &mut ModalConstants, s: f64| ModalConstants {
+        c: a.c / s,
+        ..a.clone()
+    });
+    engine.register_fn("-", |a: &mut ModalConstants| ModalConstants { c: -a.c, ..a.clone() });
+}
