@@ -49,6 +49,14 @@ pub enum Error {
         /// Why, and what to do instead.
         reason: String,
     },
+    /// A problem with no solution (a target outside the reachable set, a Dv cap too small).
+    #[error("infeasible {what}: {reason}")]
+    Infeasible {
+        /// The problem ("impulsive plan").
+        what: &'static str,
+        /// Why, with the numbers that matter, and what to change.
+        reason: String,
+    },
 }
 
 /// Result of the domain core.

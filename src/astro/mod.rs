@@ -9,8 +9,10 @@
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
 //! | [`elements`] | relative element sets (orbit-element differences) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
+//! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
 
 pub mod constants;
+pub mod control;
 pub mod dynamics;
 pub mod elements;
 pub mod error;

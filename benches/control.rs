@@ -1,0 +1,75 @@
+//! Maneuver-plan benchmarks (issue 6). Run with `cargo bench --bench control`.
+//!
+//! The fuel-optimal impulsive plan (SOCP with clarabel, B_c at every candidate time, the
+//! certificate and the polish) on 100, 1000 and 10000 candidate times. Goal: 2 ms and 20 ms
+//! for 100 and 1000 points, linear growth (cvxpy + Clarabel in Python: 30 ms and 450 ms plus
+//! ~0.8 s set-up). The modes are the CW modes of B&S Eq. 15 about the Table 1 chief's mean
+//! motion (the cost of Psi(t) itself is not what is measured here).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use relmo::astro::control::grid;
+use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
+use relmo::astro::control::two_burn::two_burn_scan;
+use relmo::astro::modes::{FundamentalSolutions, ModeKind};
+use relmo::astro::{Mat6, Result, Vec6};
+use std::hint::black_box;
+
+struct Cw {
+    n: f64,
+}
+
+impl FundamentalSolutions for Cw {
+    fn psi(&self, t: f64) -> Result<Mat6> {
+        let n = self.n;
+        let (s, c) = (n * t).sin_cos();
+        #[rustfmt::skip]
+        let p = Mat6::new(
+            0.0, -2.0 / (3.0 * n), -c / n, s / n, 0.0, 0.0,
+            1.0, t, 2.0 * s / n, 2.0 * c / n, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 2.0 * s / n, 2.0 * c / n,
+            0.0, 0.0, s, c, 0.0, 0.0,
+            0.0, 1.0, 2.0 * c, -2.0 * s, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 2.0 * c, -2.0 * s,
+        );
+        Ok(p)
+    }
+    fn epoch(&self) -> f64 {
+        0.0
+    }
+    fn period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.n
+    }
+    fn kinds(&self) -> [ModeKind; 6] {
+        [ModeKind::Periodic; 6]
+    }
+    fn names(&self) -> [&'static str; 6] {
+        ["1", "2", "3", "4", "5", "6"]
+    }
+    fn frame(&self) -> &'static str {
+        "LVLH"
+    }
+}
+
+fn impulsive(c: &mut Criterion) {
+    let cw = Cw { n: (398600.4418f64 / 8600f64.powi(3)).sqrt() };
+    let n = cw.n;
+    let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
+    let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);
+    let mut group = c.benchmark_group("plan_impulsive");
+    group.sample_size(20);
+    for points in [100usize, 1000, 10000] {
+        let times = grid(1590.6, 12724.7, points).expect("grid");
+        let opts = ImpulsiveOptions::on(times);
+        group.bench_with_input(BenchmarkId::from_parameter(points), &opts, |b, o| {
+            b.iter(|| plan_impulsive(&cw, black_box(&c0), black_box(&c1), o).expect("plan"))
+        });
+    }
+    group.finish();
+    let times = grid(1590.6, 12724.7, 100).expect("grid");
+    c.bench_function("two_burn_scan_100", |b| {
+        b.iter(|| two_burn_scan(&cw, black_box(&c0), &c1, &times).expect("scan"))
+    });
+}
+
+criterion_group!(benches, impulsive);
+criterion_main!(benches);

@@ -1,0 +1,145 @@
+//! Two burns at given times (B&S Section III.C, last paragraph): with c(t) constant between
+//! burns, [B_c(t1) B_c(t2)] [dv1; dv2] = dc* is a 6x6 linear system. "By necessity" it gives
+//! the same answer as the classical factorisation of the Cartesian STM
+//! Phi(t2, t1) = Psi(t2) Psi(t1)^-1 (checked in `tests/control.rs`).
+//!
+//! The system is singular when the two burns cannot reach every direction of c, e.g. when
+//! t2 - t1 approaches a multiple of the period in which the position sub-block of the STM
+//! loses rank. Its condition number is reported; above [`ILL_CONDITIONED`] the result carries
+//! a warning (the cost then depends violently on the times), above 1e14 it is an error.
+
+use super::plan::{Burn, ManeuverPlan};
+use super::{control_matrix, Mat63};
+use crate::astro::modes::FundamentalSolutions;
+use crate::astro::{Error, Mat6, Result, Vec3, Vec6};
+
+/// Condition number above which a two-burn solve is flagged as near-singular.
+pub const ILL_CONDITIONED: f64 = 1e6;
+
+/// A two-burn transfer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwoBurn {
+    /// The two burns.
+    pub plan: ManeuverPlan,
+    /// 2-norm condition number of [B_c(t1) B_c(t2)] (after row equilibration).
+    pub condition: f64,
+}
+
+fn system(b1: &Mat63, b2: &Mat63) -> Mat6 {
+    let mut m = Mat6::zeros();
+    m.fixed_view_mut::<6, 3>(0, 0).copy_from(b1);
+    m.fixed_view_mut::<6, 3>(0, 3).copy_from(b2);
+    m
+}
+
+/// Condition number of the row-equilibrated system (so a choice of units for c does not
+/// count as ill-conditioning).
+fn condition(m: &Mat6) -> f64 {
+    let mut e = *m;
+    for i in 0..6 {
+        let r = e.row(i).norm();
+        if r > 0.0 {
+            e.row_mut(i).unscale_mut(r);
+        }
+    }
+    let sv = e.singular_values();
+    sv.max() / sv.min()
+}
+
+/// Two burns at t1 < t2 taking c0 to c_target.
+///
+/// Errors: [`Error::InvalidInput`] unless t1 < t2 (finite); [`Error::Singular`] when the 6x6
+/// system is numerically singular (condition > 1e14).
+pub fn two_burn<F: FundamentalSolutions + ?Sized>(
+    modes: &F,
+    c0: &Vec6,
+    c_target: &Vec6,
+    t1: f64,
+    t2: f64,
+) -> Result<TwoBurn> {
+    if !(t1.is_finite() && t2.is_finite() && t1 < t2) {
+        return Err(Error::invalid("burn times", format!("need t1 < t2, got {t1}, {t2}")));
+    }
+    let (b1, b2) = (control_matrix(modes, t1)?, control_matrix(modes, t2)?);
+    let m = system(&b1, &b2);
+    let cond = condition(&m);
+    if !cond.is_finite() || cond > 1e14 {
+        return Err(Error::Singular {
+            what: "two-burn geometry",
+            reason: format!(
+                "[B_c(t1) B_c(t2)] at t1 = {t1}, t2 = {t2} has condition number {cond:.3e}"
+            ),
+        });
+    }
+    let dc = c_target - c0;
+    let x = m.lu().solve(&dc).ok_or_else(|| Error::Singular {
+        what: "two-burn geometry",
+        reason: format!("[B_c(t1) B_c(t2)] at t1 = {t1}, t2 = {t2} could not be factorised"),
+    })?;
+    let dv1 = Vec3::new(x[0], x[1], x[2]);
+    let dv2 = Vec3::new(x[3], x[4], x[5]);
+    let burns = vec![Burn { t: t1, dv: dv1, dc: b1 * dv1 }, Burn { t: t2, dv: dv2, dc: b2 * dv2 }];
+    let mut plan = ManeuverPlan::new(*c0, *c_target, burns, modes.frame());
+    if cond > ILL_CONDITIONED {
+        plan.warnings.push(format!(
+            "near-singular two-burn geometry: condition number {cond:.3e} at t1 = {t1}, \
+             t2 = {t2}; the cost is very sensitive to the burn times"
+        ));
+    }
+    Ok(TwoBurn { plan, condition: cond })
+}
+
+/// One pair of a scan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairCost {
+    /// First burn time.
+    pub t1: f64,
+    /// Second burn time.
+    pub t2: f64,
+    /// |dv1| + |dv2| (NaN when singular).
+    pub total_dv: f64,
+    /// Condition number of the pair (infinite when singular).
+    pub condition: f64,
+}
+
+/// Every pair t_i < t_j of `times` with its two-burn cost; the best pair is the one with the
+/// smallest finite cost. B_c is evaluated once per time.
+pub fn two_burn_scan<F: FundamentalSolutions + ?Sized>(
+    modes: &F,
+    c0: &Vec6,
+    c_target: &Vec6,
+    times: &[f64],
+) -> Result<(Vec<PairCost>, Option<PairCost>)> {
+    let mut ts = times.to_vec();
+    if ts.iter().any(|t| !t.is_finite()) {
+        return Err(Error::invalid("scan times", "all times must be finite"));
+    }
+    ts.sort_by(f64::total_cmp);
+    ts.dedup();
+    if ts.len() < 2 {
+        return Err(Error::invalid("scan times", "need at least 2 distinct times"));
+    }
+    let bs = ts.iter().map(|&t| control_matrix(modes, t)).collect::<Result<Vec<_>>>()?;
+    let dc = c_target - c0;
+    let mut out = Vec::with_capacity(ts.len() * (ts.len() - 1) / 2);
+    for i in 0..ts.len() {
+        for j in i + 1..ts.len() {
+            let m = system(&bs[i], &bs[j]);
+            let cond = condition(&m);
+            let total = if cond.is_finite() && cond <= 1e14 {
+                m.lu()
+                    .solve(&dc)
+                    .map_or(f64::NAN, |x| x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm())
+            } else {
+                f64::NAN
+            };
+            out.push(PairCost { t1: ts[i], t2: ts[j], total_dv: total, condition: cond });
+        }
+    }
+    let best = out
+        .iter()
+        .filter(|p| p.total_dv.is_finite())
+        .min_by(|a, b| a.total_dv.total_cmp(&b.total_dv))
+        .copied();
+    Ok((out, best))
+}

@@ -1,0 +1,412 @@
+//! Maneuver plans in c-space (B&S Section III.B-C): the impulsive SOCP and its dual, two-burn
+//! transfers, LQR. The CW modes of B&S Eq. 15 are written here, so the generic core is tested
+//! without any other mode family.
+
+use approx::assert_relative_eq;
+use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
+use relmo::astro::control::lqr::{lqr, LqrWeights};
+use relmo::astro::control::plan::{LvlhNonlinear, ManeuverPlan};
+use relmo::astro::control::two_burn::{two_burn, two_burn_scan};
+use relmo::astro::control::{control_matrix, grid};
+use relmo::astro::dynamics::twobody::TwoBody;
+use relmo::astro::integrate::Options;
+use relmo::astro::modes::{FundamentalSolutions, ModeKind, Normalized};
+use relmo::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
+
+const MU: f64 = 398600.4418;
+const R_CHIEF: f64 = 7000.0;
+
+/// B&S Eq. 15: the CW fundamental solutions (circular chief, mean motion n).
+#[derive(Debug, Clone, Copy)]
+struct Cw {
+    n: f64,
+}
+
+impl Cw {
+    fn leo() -> Self {
+        Cw { n: (MU / R_CHIEF.powi(3)).sqrt() }
+    }
+    /// The CW plant: x'' = 3n^2 x + 2n y', y'' = -2n x', z'' = -n^2 z.
+    fn plant(&self) -> Mat6 {
+        let n = self.n;
+        let mut a = Mat6::zeros();
+        a.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
+        a[(3, 0)] = 3.0 * n * n;
+        a[(3, 4)] = 2.0 * n;
+        a[(4, 3)] = -2.0 * n;
+        a[(5, 2)] = -n * n;
+        a
+    }
+}
+
+impl FundamentalSolutions for Cw {
+    fn psi(&self, t: f64) -> Result<Mat6> {
+        let n = self.n;
+        let (s, c) = (n * t).sin_cos();
+        #[rustfmt::skip]
+        let p = Mat6::new(
+            0.0, -2.0 / (3.0 * n), -c / n, s / n, 0.0, 0.0,
+            1.0, t, 2.0 * s / n, 2.0 * c / n, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 2.0 * s / n, 2.0 * c / n,
+            0.0, 0.0, s, c, 0.0, 0.0,
+            0.0, 1.0, 2.0 * c, -2.0 * s, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 2.0 * c, -2.0 * s,
+        );
+        Ok(p)
+    }
+    fn epoch(&self) -> f64 {
+        0.0
+    }
+    fn period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.n
+    }
+    fn kinds(&self) -> [ModeKind; 6] {
+        use ModeKind::*;
+        [Periodic, Drift, Periodic, Periodic, Periodic, Periodic]
+    }
+    fn names(&self) -> [&'static str; 6] {
+        ["along-track", "drift", "ellipse-c", "ellipse-s", "cross-track-s", "cross-track-c"]
+    }
+    fn frame(&self) -> &'static str {
+        "LVLH"
+    }
+}
+
+/// CW modes with column i multiplied by `s[i]` (so the constants are divided by it).
+struct Scaled {
+    inner: Cw,
+    s: Vec6,
+}
+
+impl FundamentalSolutions for Scaled {
+    fn psi(&self, t: f64) -> Result<Mat6> {
+        let mut p = self.inner.psi(t)?;
+        for i in 0..6 {
+            p.column_mut(i).scale_mut(self.s[i]);
+        }
+        Ok(p)
+    }
+    fn epoch(&self) -> f64 {
+        0.0
+    }
+    fn period(&self) -> f64 {
+        self.inner.period()
+    }
+    fn kinds(&self) -> [ModeKind; 6] {
+        self.inner.kinds()
+    }
+    fn names(&self) -> [&'static str; 6] {
+        self.inner.names()
+    }
+    fn frame(&self) -> &'static str {
+        "LVLH"
+    }
+}
+
+/// An initial and a target set of constants (km, km/s of the unnormalised CW modes): a
+/// drifting, inclined ellipse to a smaller non-drifting one.
+fn example() -> (Cw, Vec6, Vec6) {
+    let cw = Cw::leo();
+    let n = cw.n;
+    let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
+    let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);
+    (cw, c0, c1)
+}
+
+fn example_times(cw: &Cw, points: usize) -> Vec<f64> {
+    grid(0.1 * cw.period(), 1.6 * cw.period(), points).unwrap()
+}
+
+#[test]
+fn cw_modes_satisfy_the_cw_equations() {
+    // Psi' = A Psi by central differences (step 1e-2 s: truncation ~1e-4 n^3 ~ 1e-14 in the
+    // entries, round-off ~1e-14 / 1e-2); and Eq. 16 inverts Eq. 15 at t = 0.
+    let cw = Cw::leo();
+    for &t in &[0.0, 1234.5, 7000.0] {
+        let h = 1e-2;
+        let d = (cw.psi(t + h).unwrap() - cw.psi(t - h).unwrap()) / (2.0 * h);
+        let err = (d - cw.plant() * cw.psi(t).unwrap()).abs().max();
+        assert!(err < 1e-10, "Psi' - A Psi = {err:e} at t = {t}");
+    }
+    let n = cw.n;
+    let x0 = Vec6::new(0.3, -1.2, 0.4, 1e-3, -2e-4, 5e-4);
+    let c = cw.constants(&x0, 0.0).unwrap();
+    let eq16 = Vec6::new(
+        x0[1] - 2.0 / n * x0[3],
+        -6.0 * n * x0[0] - 3.0 * x0[4],
+        3.0 * n * x0[0] + 2.0 * x0[4],
+        x0[3],
+        x0[5] / 2.0,
+        n / 2.0 * x0[2],
+    );
+    assert_relative_eq!(c, eq16, max_relative = 1e-12);
+}
+
+#[test]
+fn primal_and_dual_optimum_agree_and_the_plan_reaches_the_target() {
+    // Tolerances: clarabel's gap tolerance is 1e-10, so 1e-6 (the issue's) holds with margin;
+    // the polished burns reach dc* to round-off (1e-7 asked).
+    let (cw, c0, c1) = example();
+    let sol =
+        plan_impulsive(&cw, &c0, &c1, &ImpulsiveOptions::on(example_times(&cw, 100))).unwrap();
+    let j = sol.cost_primal;
+    let eta_dc = sol.eta.dot(&(c1 - c0));
+    println!(
+        "J primal {j:.10e}, dual {:.10e}, eta.dc {eta_dc:.10e}, gap {:.2e}, {} burns, status {}, \
+         {} iterations, Eq. 63 residual {:.2e}, vs primal {:.2e}, Eq. 62 angle {:.2e}",
+        sol.cost_dual,
+        sol.gap,
+        sol.plan.count(),
+        sol.status,
+        sol.iterations,
+        sol.eq63_residual,
+        sol.eq63_vs_primal,
+        sol.direction_error
+    );
+    assert!(sol.gap < 1e-6, "gap {}", sol.gap);
+    assert!(((eta_dc - j) / j).abs() < 1e-6, "Eq. 61 dual objective {eta_dc} vs {j}");
+    assert!((sol.plan.total_dv() - j).abs() < 1e-6 * j);
+    assert!(sol.plan.target_error() < 1e-7, "target error {}", sol.plan.target_error());
+    // The switching function never exceeds 1 (dual feasibility) and is 1 at every burn.
+    let smax = sol.switching.iter().copied().fold(0.0, f64::max);
+    assert!(smax < 1.0 + 1e-6, "max ||B^T eta|| = {smax}");
+    for b in &sol.plan.burns {
+        let k = sol.times.iter().position(|&t| t == b.t).unwrap();
+        assert!(sol.active.contains(&k), "burn at {} is not an active time", b.t);
+    }
+    // Eq. 62-63: directions along B^T eta, magnitudes from the linear system.
+    assert!(sol.direction_error < 1e-3, "Eq. 62 angle {}", sol.direction_error);
+    assert!(sol.eq63_residual < 1e-6, "Eq. 63 residual {}", sol.eq63_residual);
+    if sol.active.len() <= 6 {
+        assert!(sol.eq63_vs_primal < 1e-4, "Eq. 63 vs primal {}", sol.eq63_vs_primal);
+    }
+    // Every burn is needed: at most 6 (Ref. 5: N <= n), at least 2.
+    assert!((2..=6).contains(&sol.plan.count()), "{} burns", sol.plan.count());
+}
+
+#[test]
+fn the_optimum_does_not_depend_on_the_scaling_of_the_constants() {
+    // Columns of Psi scaled by 1e-6 .. 1e3 (and by Eq. 26's normalisation): the constants
+    // change by the inverse factors, the burns and the cost must not. 1e-6 relative (gap).
+    let (cw, c0, c1) = example();
+    let opts = ImpulsiveOptions::on(example_times(&cw, 100));
+    let base = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
+    let s = Vec6::new(1e-6, 1e3, 2.0, 1e-3, 50.0, 1e-5);
+    let scaled = Scaled { inner: cw, s };
+    let (c0s, c1s) = (c0.component_div(&s), c1.component_div(&s));
+    let other = plan_impulsive(&scaled, &c0s, &c1s, &opts).unwrap();
+    let norm = Normalized::new(cw).unwrap();
+    let (c0n, c1n) = (c0.component_mul(&norm.scale), c1.component_mul(&norm.scale));
+    let normed = plan_impulsive(&norm, &c0n, &c1n, &opts).unwrap();
+    for sol in [&other, &normed] {
+        assert_relative_eq!(sol.cost_primal, base.cost_primal, max_relative = 1e-6);
+        assert_eq!(sol.plan.count(), base.plan.count());
+        for (a, b) in sol.plan.burns.iter().zip(&base.plan.burns) {
+            assert_eq!(a.t, b.t);
+            assert!((a.dv - b.dv).norm() < 1e-5 * base.cost_primal);
+        }
+        assert!(sol.plan.target_error() < 1e-7);
+        assert!(sol.gap < 1e-6);
+    }
+    // The CR3BP magnitude: the same problem with constants ~1e-6 (units scaled by 1e-6).
+    let tiny = plan_impulsive(&cw, &(c0 * 1e-6), &(c1 * 1e-6), &opts).unwrap();
+    assert_relative_eq!(tiny.cost_primal, base.cost_primal * 1e-6, max_relative = 1e-6);
+    assert!(tiny.plan.target_error() < 1e-7);
+}
+
+#[test]
+fn explicit_times_cap_and_merge() {
+    let (cw, c0, c1) = example();
+    let base =
+        plan_impulsive(&cw, &c0, &c1, &ImpulsiveOptions::on(example_times(&cw, 100))).unwrap();
+    // A cap above the largest burn changes nothing; one below it spreads the burns and costs
+    // more; a tiny cap is infeasible with a clear error.
+    let largest = base.plan.burns.iter().map(|b| b.dv.norm()).fold(0.0, f64::max);
+    let mut opts = ImpulsiveOptions::on(example_times(&cw, 100));
+    opts.max_dv = Some(1.5 * largest);
+    let same = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
+    assert_relative_eq!(same.cost_primal, base.cost_primal, max_relative = 1e-6);
+    assert!(same.gap < 1e-6, "gap with an inactive cap {}", same.gap);
+    opts.max_dv = Some(0.6 * largest);
+    let capped = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
+    assert!(capped.plan.burns.iter().all(|b| b.dv.norm() <= 0.6 * largest * (1.0 + 1e-6)));
+    assert!(capped.cost_primal >= base.cost_primal * (1.0 - 1e-9));
+    assert!(capped.plan.target_error() < 1e-7);
+    assert!(capped.gap < 1e-6, "gap with an active cap {}", capped.gap);
+    opts.max_dv = Some(1e-3 * largest);
+    match plan_impulsive(&cw, &c0, &c1, &opts) {
+        Err(Error::Infeasible { reason, .. }) => assert!(reason.contains("max_dv"), "{reason}"),
+        other => panic!("expected Infeasible, got {other:?}"),
+    }
+    // Too few times, and two times one period apart (rank-deficient: unreachable target).
+    assert!(matches!(
+        plan_impulsive(&cw, &c0, &c1, &ImpulsiveOptions::on(vec![100.0])),
+        Err(Error::InvalidInput { .. })
+    ));
+    let t = 500.0;
+    let pair = ImpulsiveOptions::on(vec![t, t + cw.period()]);
+    assert!(matches!(plan_impulsive(&cw, &c0, &c1, &pair), Err(Error::Infeasible { .. })));
+    // A fine grid splits burns between neighbours; merging them does not raise the cost by
+    // more than merge_tol and keeps the target exact.
+    let mut fine = ImpulsiveOptions::on(example_times(&cw, 1000));
+    fine.merge = true;
+    let merged = plan_impulsive(&cw, &c0, &c1, &fine).unwrap();
+    assert!(merged.plan.count() <= merged.grid_plan.count());
+    assert!(merged.plan.total_dv() <= merged.cost_primal * (1.0 + 1e-3));
+    assert!(merged.plan.target_error() < 1e-7);
+    println!(
+        "fine grid: {} burns ({:.8e}), merged {} burns ({:.8e}); warnings {:?}",
+        merged.grid_plan.count(),
+        merged.cost_primal,
+        merged.plan.count(),
+        merged.plan.total_dv(),
+        merged.plan.warnings
+    );
+    // The continuous optimum is approached from above as the grid is refined.
+    assert!(merged.cost_primal <= base.cost_primal * (1.0 + 1e-9));
+}
+
+#[test]
+fn two_burn_matches_the_cartesian_stm_factorisation() {
+    // Classical two-burn: x(t1-) = Psi(t1) c0, Phi(t2, t1) = Psi(t2) Psi(t1)^-1, the first
+    // burn from the position block Phi_rv, the second cancels the velocity difference.
+    let (cw, c0, c1) = example();
+    let (t1, t2) = (0.2 * cw.period(), 0.65 * cw.period());
+    let tb = two_burn(&cw, &c0, &c1, t1, t2).unwrap();
+    let p1 = cw.psi(t1).unwrap();
+    let p2 = cw.psi(t2).unwrap();
+    let phi = p2 * p1.try_inverse().unwrap();
+    let x1 = p1 * c0;
+    let target = p2 * c1;
+    let free = phi * x1;
+    let phi_rv: Mat3 = phi.fixed_view::<3, 3>(0, 3).into_owned();
+    let dv1 = phi_rv.try_inverse().unwrap() * (target.fixed_rows::<3>(0) - free.fixed_rows::<3>(0));
+    let mut x1p = x1;
+    x1p.fixed_rows_mut::<3>(3).copy_from(&(x1.fixed_rows::<3>(3) + dv1));
+    let arrive = phi * x1p;
+    let dv2: Vec3 = target.fixed_rows::<3>(3) - arrive.fixed_rows::<3>(3);
+    let scale = dv1.norm() + dv2.norm();
+    assert!((tb.plan.burns[0].dv - dv1).norm() < 1e-9 * scale);
+    assert!((tb.plan.burns[1].dv - dv2).norm() < 1e-9 * scale);
+    assert!(tb.plan.target_error() < 1e-9);
+    assert!(tb.condition.is_finite() && tb.condition < 1e6);
+    // Two burns are never cheaper than the optimal multi-burn plan on a grid containing them.
+    let times = example_times(&cw, 40);
+    let (pairs, best) = two_burn_scan(&cw, &c0, &c1, &times).unwrap();
+    assert_eq!(pairs.len(), 40 * 39 / 2);
+    let best = best.unwrap();
+    let opt = plan_impulsive(&cw, &c0, &c1, &ImpulsiveOptions::on(times)).unwrap();
+    assert!(best.total_dv >= opt.cost_primal * (1.0 - 1e-9));
+    // One period apart the CW two-burn problem is singular: an error, not a number.
+    assert!(matches!(
+        two_burn(&cw, &c0, &c1, 300.0, 300.0 + cw.period()),
+        Err(Error::Singular { .. })
+    ));
+}
+
+#[test]
+fn the_riccati_solution_is_spd_and_the_closed_loop_converges() {
+    // Riccati: K(t) symmetric (1e-12 relative) and positive definite over the interval; the
+    // simulated cost equals 1/2 dc0^T K(t0) dc0 (integration tolerance 1e-11 -> 1e-6 asked);
+    // with a terminal weight the error decays by orders of magnitude.
+    let (cw, c0, c1) = example();
+    let period = cw.period();
+    let n = cw.n;
+    // Weights in the units of c (km and km/s): Q ~ 1 / (scale^2 T), R ~ 1 / (n^2 ... ).
+    let cs = Vec6::new(1.0, n, n, n, n, n);
+    let q = Mat6::from_diagonal(&cs.map(|x| 1.0 / (x * x * period)));
+    let s = Mat6::from_diagonal(&cs.map(|x| 100.0 / (x * x)));
+    let r = Mat3::identity() * (1.0 / (n * n * n * n * n * period) * 1e-2);
+    let w = LqrWeights { q, r, s };
+    let sol = lqr(&cw, &c0, &c1, 0.0, 2.0 * period, &w, 201).unwrap();
+    for &t in &[0.0, 0.5 * period, 1.9 * period] {
+        let k = sol.gain_at(t).unwrap();
+        assert!((k - k.transpose()).norm() < 1e-12 * k.norm());
+        let lmin = k.symmetric_eigen().eigenvalues.min();
+        assert!(lmin > 0.0, "K({t}) has eigenvalue {lmin:e}");
+    }
+    let dc0 = (c0 - c1).component_div(&cs).norm();
+    let dcf = sol.dc.last().unwrap().component_div(&cs).norm();
+    println!(
+        "LQR: cost {:.6e} = {:.6e} (terminal) + {:.6e} (state) + {:.6e} (control), predicted \
+         {:.6e}; dc {dc0:.3e} -> {dcf:.3e}; dv {:.4e} km/s",
+        sol.total_cost(),
+        sol.terminal_cost,
+        sol.state_cost,
+        sol.control_cost,
+        sol.predicted_cost,
+        sol.delta_v
+    );
+    assert_relative_eq!(sol.total_cost(), sol.predicted_cost, max_relative = 1e-6);
+    assert!(dcf < 1e-2 * dc0, "closed loop did not converge: {dc0} -> {dcf}");
+    // Bad weights are refused.
+    let bad = LqrWeights { r: Mat3::zeros(), ..w };
+    assert!(lqr(&cw, &c0, &c1, 0.0, period, &bad, 10).is_err());
+}
+
+#[test]
+fn burns_applied_in_two_body_dynamics_land_within_the_second_order_bound() {
+    // CW modes about a circular two-body chief. The linear model neglects the second-order
+    // gravity terms |d2a| <= 3 n^2 rho^2 / r; over tau they grow at most like
+    // 3 |d2a| tau^2 / 2 along-track. Bound: 5 (n tau)^2 rho_max^2 / r; and halving the
+    // constants must divide the residual by ~4 (second order).
+    let (cw, c0, c1) = example();
+    let times = example_times(&cw, 100);
+    let t_end = 2.0 * cw.period();
+    let chief0 = Vec6::new(R_CHIEF, 0.0, 0.0, 0.0, (MU / R_CHIEF).sqrt(), 0.0);
+    let opts = Options::with_tol(1e-13, 1e-13);
+    let model = LvlhNonlinear::new(TwoBody::new(MU), chief0, 0.0, t_end, opts).unwrap();
+    let samples = grid(0.0, t_end, 400).unwrap();
+    let run = |k: f64| -> (f64, f64) {
+        let sol = plan_impulsive(&cw, &(c0 * k), &(c1 * k), &ImpulsiveOptions::on(times.clone()))
+            .unwrap();
+        let applied = sol.plan.apply(&cw, &model, 0.0, t_end, &samples).unwrap();
+        let rho = applied.linear.iter().map(|s| s.x.fixed_rows::<3>(0).norm()).fold(0.0, f64::max);
+        (applied.max_position_error, rho)
+    };
+    let (e1, rho1) = run(1.0);
+    let (e2, _) = run(0.5);
+    let tau = cw.n * t_end;
+    let bound = 5.0 * tau * tau * rho1 * rho1 / R_CHIEF;
+    println!("nonlinear vs linear: {e1:.3e} km (rho_max {rho1:.2} km, bound {bound:.3e}); half: {e2:.3e}");
+    assert!(e1 < bound, "{e1} vs bound {bound}");
+    assert!((3.5..4.5).contains(&(e1 / e2)), "not second order: ratio {}", e1 / e2);
+}
+
+#[test]
+fn plan_history_and_exports() {
+    let (cw, c0, c1) = example();
+    let sol = plan_impulsive(&cw, &c0, &c1, &ImpulsiveOptions::on(example_times(&cw, 50))).unwrap();
+    let plan: &ManeuverPlan = &sol.plan;
+    let first = plan.burns[0].t;
+    assert_eq!(plan.constants_at(first - 1.0), c0);
+    assert_eq!(plan.constants_at(first), c0 + plan.burns[0].dc);
+    assert!((plan.constants_at(1e9) - c1).norm() < 1e-9 * (c1 - c0).norm());
+    let b = control_matrix(&cw, first).unwrap();
+    assert!((b * plan.burns[0].dv - plan.burns[0].dc).norm() < 1e-15);
+    let csv = plan.to_csv();
+    assert_eq!(csv.lines().count(), plan.count() + 1);
+    let json = plan.to_json();
+    assert_eq!(json["count"], plan.count());
+    assert!(plan.to_string().contains("ManeuverPlan"));
+}
+
+#[test]
+fn the_working_set_method_finds_the_full_optimum() {
+    // 1000 candidates: the working-set solve (a few SOCPs on tens of candidates) and the full
+    // SOCP (one cone per candidate) agree to the solvers' gap (1e-6 asked); the switching
+    // function of the working-set eta is <= 1 on every candidate (dual feasible).
+    let (cw, c0, c1) = example();
+    let mut opts = ImpulsiveOptions::on(example_times(&cw, 1000));
+    let ws = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
+    opts.working_set = false;
+    let full = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
+    println!(
+        "working set: {:.12e} in {} rounds on {} candidates; full: {:.12e}",
+        ws.cost_primal, ws.rounds, ws.working_set, full.cost_primal
+    );
+    assert_relative_eq!(ws.cost_primal, full.cost_primal, max_relative = 1e-6);
+    assert!(ws.working_set < 1000 && full.working_set == 1000);
+    assert!(ws.switching.iter().all(|&s| s <= 1.0 + 1e-8));
+    assert!(ws.gap < 1e-6 && ws.plan.target_error() < 1e-7);
+}
