@@ -1,1 +1,166 @@
-//! SVG figures.
+//! SVG figures built from plain data and drawn with plotters; nothing here knows about
+//! rhai. Build a [`Figure2d`], [`Figure3d`] or [`Grid`] with the chained setters and
+//! write it with [`write_svg`].
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `model.rs` | [`Series`], [`Markers`], [`VLine`], [`Color`], [`LineStyle`], [`MarkerShape`] |
+//! | `figure2d.rs` | [`Figure2d`] and its [`Layout2d`] (the data-to-pixel transform) |
+//! | `figure3d.rs` | [`Figure3d`] |
+//! | `grid.rs` | [`Grid`] of 2D panels |
+//! | `draw.rs` | pixel-space drawing: clipped lines, markers, legend, tick labels |
+//! | `error.rs` | [`PlotError`] |
+//!
+//! Data policy: non-finite points (NaN, infinities) are dropped and a line is broken
+//! there; a series or marker set with no point at all is [`PlotError::Empty`], one whose
+//! points are all non-finite is [`PlotError::NotFinite`] (with the count).
+//!
+//! Text is written as SVG `<text>` (sans-serif) and measured by the viewer; layout uses a
+//! generous width estimate. The legend goes into the first corner of the plot (upper
+//! right, upper left, lower right, lower left) that no data crosses, otherwise to the
+//! right of the plot.
+
+mod draw;
+mod error;
+mod figure2d;
+mod figure3d;
+mod grid;
+mod model;
+
+pub use draw::PixelRect;
+pub use error::PlotError;
+pub use figure2d::{Figure2d, Layout2d};
+pub use figure3d::Figure3d;
+pub use grid::Grid;
+pub use model::{
+    Color, LineStyle, MarkerShape, Markers, Markers2d, Markers3d, Series, Series2d, Series3d, VLine,
+};
+
+use plotters::prelude::*;
+use std::io::Write;
+use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Anything that renders to an SVG document.
+pub trait Render {
+    /// The SVG text of the figure.
+    fn render_svg(&self) -> Result<String, PlotError>;
+}
+
+impl Render for Figure2d {
+    fn render_svg(&self) -> Result<String, PlotError> {
+        self.validate()?;
+        svg_string(self.size, |area| self.draw_into(area))
+    }
+}
+
+impl Render for Figure3d {
+    fn render_svg(&self) -> Result<String, PlotError> {
+        self.validate()?;
+        svg_string(self.size, |area| self.draw_into(area))
+    }
+}
+
+impl Render for Grid {
+    fn render_svg(&self) -> Result<String, PlotError> {
+        self.validate()?;
+        svg_string(self.pixel_size(), |area| self.draw_into(area))
+    }
+}
+
+/// The SVG text of `figure` (nothing is written).
+pub fn render_svg(figure: &impl Render) -> Result<String, PlotError> {
+    figure.render_svg()
+}
+
+fn svg_string(
+    size: (u32, u32),
+    draw: impl FnOnce(&draw::Area) -> Result<(), PlotError>,
+) -> Result<String, PlotError> {
+    figure2d::check_size(size.0, size.1)?;
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
+        root.fill(&WHITE).map_err(draw::render_err)?;
+        draw(&root)?;
+        root.present().map_err(draw::render_err)?;
+    }
+    Ok(buf)
+}
+
+/// Render `figure` and write it to `path` atomically: the SVG is rendered in memory, written
+/// to a temporary file in the same folder and renamed into place, so a reader never sees a
+/// half-written file and nothing is created when rendering fails. The folder is created on
+/// demand. Returns the path written.
+pub fn write_svg(figure: &impl Render, path: impl AsRef<Path>) -> Result<PathBuf, PlotError> {
+    let path = path.as_ref();
+    let name = path.file_name().ok_or_else(|| PlotError::BadPath {
+        path: path.display().to_string(),
+        why: "no file name",
+    })?;
+    let svg = figure.render_svg()?;
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)
+        .map_err(|source| PlotError::Io { path: dir.to_path_buf(), source })?;
+
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let tmp = dir.join(format!(
+        ".{}.{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let written = std::fs::File::create(&tmp)
+        .and_then(|mut f| {
+            f.write_all(svg.as_bytes())?;
+            f.sync_all()
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(source) = written {
+        // Best effort: the temporary file may not exist if creating it failed.
+        let _ = std::fs::remove_file(&tmp);
+        return Err(PlotError::Io { path: path.to_path_buf(), source });
+    }
+    Ok(path.to_path_buf())
+}
+
+/// Resolve a plot file name inside `dir`: a plain relative name (sub-folders allowed, no
+/// absolute paths, no `..`), ending in `.svg` (added when there is no extension).
+pub fn resolve_in(dir: &Path, name: &str) -> Result<PathBuf, PlotError> {
+    let bad = |why| PlotError::BadPath { path: name.to_string(), why };
+    let rel = Path::new(name);
+    if name.trim().is_empty() {
+        return Err(bad("empty name"));
+    }
+    if rel.is_absolute() || name.starts_with('/') || name.starts_with('\\') || name.contains(':') {
+        return Err(bad("absolute paths are refused; give a name inside the output folder"));
+    }
+    if rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
+        return Err(bad("`..` is refused; give a name inside the output folder"));
+    }
+    let mut file = dir.join(rel);
+    match file.extension().and_then(|e| e.to_str()) {
+        None => {
+            file.set_extension("svg");
+        }
+        Some(e) if e.eq_ignore_ascii_case("svg") => {}
+        Some(_) => return Err(bad("plots are SVG files: use a .svg name")),
+    }
+    Ok(file)
+}
+
+/// Refuse an empty or all-non-finite series (see the module doc for the policy).
+fn check_series<const D: usize>(what: &str, points: &[[f64; D]]) -> Result<(), PlotError> {
+    if points.is_empty() {
+        return Err(PlotError::Empty { what: what.to_string() });
+    }
+    if !points.iter().any(|p| p.iter().all(|v| v.is_finite())) {
+        return Err(PlotError::NotFinite { what: what.to_string(), count: points.len() });
+    }
+    Ok(())
+}
+
+/// Markers follow the same policy as series.
+fn check_markers<const D: usize>(what: &str, points: &[[f64; D]]) -> Result<(), PlotError> {
+    check_series(what, points)
+}

@@ -245,6 +245,7 @@ pub struct FunctionDoc {
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::vecmat::register(engine);
     super::units::register(engine);
+    super::plot::register(engine, session);
     register_checks(engine, session);
 }
 

@@ -36,6 +36,7 @@ pub mod args;
 pub mod checks;
 pub mod engine;
 pub mod errors;
+pub mod plot;
 pub mod resolver;
 pub mod units;
 pub mod vecmat;

@@ -1,0 +1,395 @@
+//! `plot(#{ ... })`: general figures (2D, 3D, grids of 2D panels) written as SVG into the
+//! session's output folder. The figure model is [`crate::plot`]; this file only reads the
+//! option maps.
+
+use super::args::{number, vector, Options};
+use super::engine::Session;
+use super::errors::{runtime_error, RhaiResult};
+use crate::plot::{
+    self, Color, Figure2d, Figure3d, Grid, LineStyle, MarkerShape, Markers, PlotError, Series,
+    VLine,
+};
+use rhai::{Array, Dynamic, Engine, Map};
+use std::rc::Rc;
+
+/// Register `plot`.
+pub fn register(engine: &mut Engine, session: &Rc<Session>) {
+    let s = session.clone();
+    reg!(engine, "plot", ["options: Map", "string"],
+        "Write an SVG figure into the output folder and return its path.
+/// `plot(#{ file: \"fig.svg\", title: \"Drift\", x_label: \"y [km]\", y_label: \"x [km]\", equal: true,
+///        series: [#{ label: \"mode 6\", x: xs, y: ys }], markers: [#{ x: [0], y: [0], shape: \"dot\" }] })`
+/// Figure options: file (required; a plain name inside the output folder, `.svg` added if missing),
+///   kind (\"2d\" default, \"3d\", \"grid\"), title, x_label, y_label, z_label (3d), equal (same scale on all axes),
+///   legend (default true), size: [w, h] px, x_range / y_range: [lo, hi] (2d), view: [elevation, azimuth] deg (3d),
+///   series: [maps], markers: [maps], vlines: [x, ...] or [#{ x, style, color }, ...] (2d),
+///   grid: [rows, cols] with panels: [maps of 2d figure options, without file/size/kind].
+/// Series: x, y (, z) as arrays or Vecs, or points: [[x, y], ...]; label, style (solid, dashed, dotted),
+///   color (name or \"#rrggbb\"; default: the colour cycle), width (px, default 2).
+/// Markers: x, y (, z) or points; label, shape (dot, cross/x, plus, star, triangle, square), color (default black),
+///   size (px, default 5).
+/// Non-finite points are dropped (lines break there); an empty or all-NaN series is an error.",
+        |options: Map| plot_map(&s, &options));
+}
+
+const FIG2D_KEYS: &[&str] = &[
+    "file", "kind", "title", "x_label", "y_label", "equal", "legend", "size", "x_range", "y_range",
+    "series", "markers", "vlines",
+];
+const FIG3D_KEYS: &[&str] = &[
+    "file", "kind", "title", "x_label", "y_label", "z_label", "equal", "legend", "size", "view",
+    "series", "markers",
+];
+const GRID_KEYS: &[&str] = &["file", "kind", "title", "grid", "panels", "size"];
+const PANEL_KEYS: &[&str] = &[
+    "title", "x_label", "y_label", "equal", "legend", "x_range", "y_range", "series", "markers",
+    "vlines",
+];
+const SERIES_KEYS: &[&str] = &["label", "x", "y", "z", "points", "style", "color", "width"];
+const MARKER_KEYS: &[&str] = &["label", "x", "y", "z", "points", "shape", "color", "size"];
+
+fn plot_err(e: PlotError) -> Box<rhai::EvalAltResult> {
+    runtime_error(format!("plot: {e}"))
+}
+
+fn plot_map(session: &Session, map: &Map) -> RhaiResult<String> {
+    let kind = match map.get("kind") {
+        Some(k) => k
+            .clone()
+            .into_string()
+            .map_err(|t| runtime_error(format!("plot: option `kind` must be a string, got {t}")))?,
+        None if map.contains_key("grid") || map.contains_key("panels") => "grid".to_string(),
+        None => "2d".to_string(),
+    };
+    let file = |o: &Options| -> RhaiResult<std::path::PathBuf> {
+        if !o.has("file") {
+            return Err(runtime_error("plot: missing option `file` (e.g. file: \"fig.svg\")"));
+        }
+        let name = o.string_or("file", "")?;
+        let dir = session.out_dir.borrow().clone();
+        plot::resolve_in(&dir, &name).map_err(plot_err)
+    };
+    let written = match kind.as_str() {
+        "2d" => {
+            let o = Options::new(map, "plot", FIG2D_KEYS)?;
+            let path = file(&o)?;
+            let mut fig = figure2d(&o, "plot")?;
+            if let Some((w, h)) = size(&o)? {
+                fig = fig.size(w, h);
+            }
+            plot::write_svg(&fig, path)
+        }
+        "3d" => {
+            let o = Options::new(map, "plot (3d)", FIG3D_KEYS)?;
+            let path = file(&o)?;
+            let fig = figure3d(&o)?;
+            plot::write_svg(&fig, path)
+        }
+        "grid" => {
+            let o = Options::new(map, "plot (grid)", GRID_KEYS)?;
+            let path = file(&o)?;
+            let grid = grid(&o)?;
+            plot::write_svg(&grid, path)
+        }
+        other => {
+            return Err(runtime_error(format!(
+                "plot: unknown kind \"{other}\" (known: 2d, 3d, grid)"
+            )))
+        }
+    };
+    Ok(written.map_err(plot_err)?.display().to_string())
+}
+
+fn figure2d(o: &Options, ctx: &str) -> RhaiResult<Figure2d> {
+    let mut fig = Figure2d::new(o.string_or("title", "")?)
+        .x_label(o.string_or("x_label", "")?)
+        .y_label(o.string_or("y_label", "")?)
+        .equal_aspect(o.bool_or("equal", false)?)
+        .legend(o.bool_or("legend", true)?);
+    if let Some((lo, hi)) = pair(o, "x_range")? {
+        fig = fig.x_range(lo, hi);
+    }
+    if let Some((lo, hi)) = pair(o, "y_range")? {
+        fig = fig.y_range(lo, hi);
+    }
+    for (i, m) in maps(o, "series")?.iter().enumerate() {
+        let what = format!("{ctx}: series[{i}]");
+        let s = Options::new(m, &what, SERIES_KEYS)?;
+        if s.has("z") {
+            return Err(runtime_error(format!("{what}: `z` needs kind: \"3d\"")));
+        }
+        let pts = points::<2>(&s, &what)?;
+        fig = fig.series(series_style(Series::new(pts), &s, &what)?);
+    }
+    for (i, m) in maps(o, "markers")?.iter().enumerate() {
+        let what = format!("{ctx}: markers[{i}]");
+        let s = Options::new(m, &what, MARKER_KEYS)?;
+        if s.has("z") {
+            return Err(runtime_error(format!("{what}: `z` needs kind: \"3d\"")));
+        }
+        let pts = points::<2>(&s, &what)?;
+        fig = fig.markers(marker_style(Markers::new(pts), &s, &what)?);
+    }
+    if let Some(v) = o.get("vlines") {
+        fig.vlines = vlines(v, &format!("{ctx}: vlines"))?;
+    }
+    Ok(fig)
+}
+
+fn figure3d(o: &Options) -> RhaiResult<Figure3d> {
+    let ctx = "plot (3d)";
+    let mut fig = Figure3d::new(o.string_or("title", "")?)
+        .labels(
+            o.string_or("x_label", "")?,
+            o.string_or("y_label", "")?,
+            o.string_or("z_label", "")?,
+        )
+        .equal_aspect(o.bool_or("equal", false)?)
+        .legend(o.bool_or("legend", true)?);
+    if let Some((w, h)) = size(o)? {
+        fig = fig.size(w, h);
+    }
+    if let Some((el, az)) = pair(o, "view")? {
+        fig = fig.view(el, az);
+    }
+    for (i, m) in maps(o, "series")?.iter().enumerate() {
+        let what = format!("{ctx}: series[{i}]");
+        let s = Options::new(m, &what, SERIES_KEYS)?;
+        let pts = points::<3>(&s, &what)?;
+        fig = fig.series(series_style(Series::new(pts), &s, &what)?);
+    }
+    for (i, m) in maps(o, "markers")?.iter().enumerate() {
+        let what = format!("{ctx}: markers[{i}]");
+        let s = Options::new(m, &what, MARKER_KEYS)?;
+        let pts = points::<3>(&s, &what)?;
+        fig = fig.markers(marker_style(Markers::new(pts), &s, &what)?);
+    }
+    Ok(fig)
+}
+
+fn grid(o: &Options) -> RhaiResult<Grid> {
+    let (rows, cols) = match pair(o, "grid")? {
+        Some((r, c)) => (count(r, "plot (grid): grid rows")?, count(c, "plot (grid): grid cols")?),
+        None => return Err(runtime_error("plot (grid): missing option `grid: [rows, cols]`")),
+    };
+    let mut grid = Grid::new(o.string_or("title", "")?, rows, cols);
+    if let Some((w, h)) = size(o)? {
+        grid = grid.size(w, h);
+    }
+    for (i, m) in maps(o, "panels")?.iter().enumerate() {
+        let ctx = format!("plot (grid): panels[{i}]");
+        let p = Options::new(m, &ctx, PANEL_KEYS)?;
+        grid = grid.panel(figure2d(&p, &ctx)?);
+    }
+    Ok(grid)
+}
+
+fn count(x: f64, what: &str) -> RhaiResult<usize> {
+    if x >= 1.0 && x <= 50.0 && x.fract() == 0.0 {
+        Ok(x as usize)
+    } else {
+        Err(runtime_error(format!("{what} must be a whole number 1..=50, got {x}")))
+    }
+}
+
+/// An optional `[a, b]` option.
+fn pair(o: &Options, key: &str) -> RhaiResult<Option<(f64, f64)>> {
+    let Some(v) = o.get(key) else { return Ok(None) };
+    let what = format!("plot: option `{key}`");
+    let v = vector(v, &what)?;
+    if v.len() != 2 || !v.iter().all(|x| x.is_finite()) {
+        return Err(runtime_error(format!("{what} must be two finite numbers [a, b]")));
+    }
+    Ok(Some((v[0], v[1])))
+}
+
+fn size(o: &Options) -> RhaiResult<Option<(u32, u32)>> {
+    match pair(o, "size")? {
+        None => Ok(None),
+        Some((w, h)) if (100.0..=20000.0).contains(&w) && (100.0..=20000.0).contains(&h) => {
+            Ok(Some((w.round() as u32, h.round() as u32)))
+        }
+        Some((w, h)) => Err(runtime_error(format!(
+            "plot: option `size` = [{w}, {h}]: width and height must be 100..=20000 px"
+        ))),
+    }
+}
+
+/// An optional array of maps.
+fn maps(o: &Options, key: &str) -> RhaiResult<Vec<Map>> {
+    let Some(v) = o.get(key) else { return Ok(Vec::new()) };
+    let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
+        runtime_error(format!(
+            "plot: option `{key}` must be an array of maps, got {}",
+            v.type_name()
+        ))
+    })?;
+    arr.into_iter()
+        .enumerate()
+        .map(|(i, item)| {
+            let t = item.type_name();
+            item.try_cast::<Map>().ok_or_else(|| {
+                runtime_error(format!("plot: {key}[{i}] must be a map #{{...}}, got {t}"))
+            })
+        })
+        .collect()
+}
+
+/// A coordinate column: array, Vec or a single number.
+fn column(v: &Dynamic, what: &str) -> RhaiResult<Vec<f64>> {
+    if v.is_float() || v.is_int() {
+        return Ok(vec![number(v, what)?]);
+    }
+    Ok(vector(v, what)?.iter().copied().collect())
+}
+
+/// Points from `x`, `y` (, `z`) columns or from `points: [[x, y], ...]`.
+fn points<const D: usize>(s: &Options, what: &str) -> RhaiResult<Vec<[f64; D]>> {
+    let names = ["x", "y", "z"];
+    if let Some(p) = s.get("points") {
+        if names.iter().any(|n| s.has(n)) {
+            return Err(runtime_error(format!(
+                "{what}: give either `points` or x, y columns, not both"
+            )));
+        }
+        let arr = p.clone().try_cast::<Array>().ok_or_else(|| {
+            runtime_error(format!(
+                "{what}: `points` must be an array of [x, y{}] points",
+                if D == 3 { ", z" } else { "" }
+            ))
+        })?;
+        return arr
+            .iter()
+            .enumerate()
+            .map(|(i, pt)| {
+                let v = vector(pt, &format!("{what}: points[{i}]"))?;
+                if v.len() != D {
+                    return Err(runtime_error(format!(
+                        "{what}: points[{i}] has {} components, expected {D}",
+                        v.len()
+                    )));
+                }
+                let mut out = [0.0; D];
+                out.copy_from_slice(v.as_slice());
+                Ok(out)
+            })
+            .collect();
+    }
+    let mut cols = Vec::with_capacity(D);
+    for name in &names[..D] {
+        let v = s.get(name).ok_or_else(|| {
+            runtime_error(format!(
+                "{what}: missing `{name}` (give {} columns or `points`)",
+                names[..D].join(", ")
+            ))
+        })?;
+        cols.push(column(v, &format!("{what}: `{name}`"))?);
+    }
+    let n = cols[0].len();
+    if cols.iter().any(|c| c.len() != n) {
+        let lens: Vec<String> = cols.iter().map(|c| c.len().to_string()).collect();
+        return Err(runtime_error(format!(
+            "{what}: {} must have the same length, got {}",
+            names[..D].join(", "),
+            lens.join(", ")
+        )));
+    }
+    Ok((0..n)
+        .map(|i| {
+            let mut out = [0.0; D];
+            for (k, c) in cols.iter().enumerate() {
+                out[k] = c[i];
+            }
+            out
+        })
+        .collect())
+}
+
+fn label(s: &Options, what: &str) -> RhaiResult<Option<String>> {
+    match s.get("label") {
+        None => Ok(None),
+        Some(v) => v
+            .clone()
+            .into_string()
+            .map(Some)
+            .map_err(|t| runtime_error(format!("{what}: `label` must be a string, got {t}"))),
+    }
+}
+
+fn color(s: &Options, what: &str) -> RhaiResult<Option<Color>> {
+    if !s.has("color") {
+        return Ok(None);
+    }
+    let text = s.string_or("color", "")?;
+    Color::parse(&text).map(Some).map_err(|e| runtime_error(format!("{what}: {e}")))
+}
+
+fn pixels(s: &Options, key: &str, max: f64, what: &str) -> RhaiResult<Option<u32>> {
+    match s.number_opt(key)? {
+        None => Ok(None),
+        Some(x) if (1.0..=max).contains(&x) => Ok(Some(x.round() as u32)),
+        Some(x) => Err(runtime_error(format!("{what}: `{key}` = {x} must be 1..={max} px"))),
+    }
+}
+
+fn series_style<const D: usize>(
+    mut series: Series<D>,
+    s: &Options,
+    what: &str,
+) -> RhaiResult<Series<D>> {
+    series.label = label(s, what)?;
+    series.color = color(s, what)?;
+    if s.has("style") {
+        series.style = LineStyle::parse(&s.string_or("style", "")?)
+            .map_err(|e| runtime_error(format!("{what}: {e}")))?;
+    }
+    if let Some(w) = pixels(s, "width", 20.0, what)? {
+        series.width = w;
+    }
+    Ok(series)
+}
+
+fn marker_style<const D: usize>(
+    mut markers: Markers<D>,
+    s: &Options,
+    what: &str,
+) -> RhaiResult<Markers<D>> {
+    markers.label = label(s, what)?;
+    markers.color = color(s, what)?;
+    if s.has("shape") {
+        markers.shape = MarkerShape::parse(&s.string_or("shape", "")?)
+            .map_err(|e| runtime_error(format!("{what}: {e}")))?;
+    }
+    if let Some(size) = pixels(s, "size", 30.0, what)? {
+        markers.size = size;
+    }
+    Ok(markers)
+}
+
+/// `vlines: [x, ...]` (a Vec works too) or `[#{ x, style, color }, ...]`.
+fn vlines(v: &Dynamic, what: &str) -> RhaiResult<Vec<VLine>> {
+    if let Some(arr) = v.clone().try_cast::<Array>() {
+        return arr
+            .iter()
+            .enumerate()
+            .map(|(i, item)| {
+                let w = format!("{what}[{i}]");
+                if let Some(m) = item.clone().try_cast::<Map>() {
+                    let o = Options::new(&m, &w, &["x", "style", "color"])?;
+                    let mut line = VLine::new(o.number("x")?);
+                    if o.has("style") {
+                        line.style = LineStyle::parse(&o.string_or("style", "")?)
+                            .map_err(|e| runtime_error(format!("{w}: {e}")))?;
+                    }
+                    if let Some(c) = color(&o, &w)? {
+                        line.color = c;
+                    }
+                    Ok(line)
+                } else {
+                    Ok(VLine::new(super::args::finite(item, &w)?))
+                }
+            })
+            .collect();
+    }
+    Ok(vector(v, what)?.iter().map(|&x| VLine::new(x)).collect())
+}

@@ -1,0 +1,360 @@
+//! SVG figures: what the files contain, equal aspect, 3D and grids, errors, atomic
+//! writes, and `plot(#{...})` through the engine.
+
+use relmo::plot::{
+    render_svg, resolve_in, write_svg, Figure2d, Figure3d, Grid, LineStyle, MarkerShape, Markers,
+    PlotError, Series, VLine,
+};
+use relmo::script::{Relmo, Settings};
+use rhai::Scope;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A fresh folder per test (left behind on purpose, so the figures can be looked at).
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("relmo-plot-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into()).collect())
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+fn ellipse(n: usize, a: f64, b: f64) -> Vec<[f64; 2]> {
+    (0..=n)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            [a * t.cos(), b * t.sin()]
+        })
+        .collect()
+}
+
+fn two_series_figure() -> Figure2d {
+    Figure2d::new("Relative orbit, 3 orbits")
+        .x_label("y [km]")
+        .y_label("x [km]")
+        .series(Series::new(ellipse(400, 2.0, 1.0)).label("mode 1"))
+        .series(Series::new(ellipse(400, 1.0, 0.5)).label("mode 6").style(LineStyle::Dashed))
+        .markers(Markers::new([[2.0, 0.0]]).label("initial point").shape(MarkerShape::Dot))
+        .markers(Markers::new([[-2.0, 0.0]]).label("mid-orbit").shape(MarkerShape::Cross))
+        .markers(Markers::new([[0.0, 0.0]]).label("chief").shape(MarkerShape::Star))
+        .markers(Markers::new([[0.0, 1.0]]).label("start").shape(MarkerShape::Triangle))
+        .vlines([-1.0, 1.0])
+}
+
+/// The `points` attribute of every `<polyline>` with stroke `color` (upper-case hex).
+fn polylines(svg: &str, color: &str) -> Vec<Vec<(f64, f64)>> {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|el| el.split("/>").next().is_some_and(|e| e.contains(&format!("stroke=\"{color}\""))))
+        .filter_map(|el| {
+            let pts = el.split("points=\"").nth(1)?.split('"').next()?;
+            Some(
+                pts.split_whitespace()
+                    .filter_map(|p| {
+                        let (x, y) = p.split_once(',')?;
+                        Some((x.parse().ok()?, y.parse().ok()?))
+                    })
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
+    let dir = tmp("fig2d");
+    let path = write_svg(&two_series_figure(), dir.join("fig.svg")).unwrap();
+    assert_eq!(path, dir.join("fig.svg"));
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "not an SVG document");
+    // Balanced elements: every opened tag is closed or self-closing.
+    let opens = svg.matches('<').count();
+    let closes = svg.matches("/>").count() + svg.matches("</").count();
+    assert_eq!(opens, 2 * svg.matches("</").count() + svg.matches("/>").count(), "unbalanced tags");
+    assert!(closes > 0);
+    for text in ["Relative orbit, 3 orbits", "y [km]", "x [km]", "mode 1", "mode 6"] {
+        assert!(svg.contains(&format!(">\n{text}\n<")) || svg.contains(text), "missing text {text}");
+    }
+    for text in ["initial point", "mid-orbit", "chief", "start"] {
+        assert!(svg.contains(text), "missing legend entry {text}");
+    }
+    // Series 1 is one solid polyline (plus its legend sample) in the first cycle colour;
+    // series 2 is dashed: many short polylines in the second colour.
+    let s1 = polylines(&svg, "#1F77B4");
+    assert_eq!(s1.len(), 2, "series 1: orbit + legend sample");
+    assert!(s1.iter().any(|p| p.len() > 100));
+    let s2 = polylines(&svg, "#FF7F0E");
+    assert!(s2.len() > 20, "dashed series: {} dashes", s2.len());
+    // Markers: a circle (dot), a polygon star (10 vertices) and triangle (3), cross lines.
+    assert!(svg.contains("<circle"));
+    let polygons: Vec<usize> = svg
+        .split("<polygon")
+        .skip(1)
+        .filter_map(|el| el.split("points=\"").nth(1)?.split('"').next())
+        .map(|pts| pts.split_whitespace().count())
+        .collect();
+    assert!(polygons.contains(&10), "star: {polygons:?}");
+    assert!(polygons.contains(&3), "triangle: {polygons:?}");
+    // Vertical lines: dotted grey segments.
+    assert!(polylines(&svg, "#808080").len() > 20);
+    assert_eq!(files_in(&dir), vec!["fig.svg".to_string()], "no temporary file remains");
+}
+
+#[test]
+fn rewriting_replaces_the_file_atomically() {
+    let dir = tmp("rewrite");
+    let path = dir.join("fig.svg");
+    write_svg(&two_series_figure(), &path).unwrap();
+    let before = std::fs::read_to_string(&path).unwrap();
+    let other = Figure2d::new("Second version").series(Series::new([[0.0, 0.0], [1.0, 1.0]]));
+    write_svg(&other, &path).unwrap();
+    let after = std::fs::read_to_string(&path).unwrap();
+    assert_ne!(before, after);
+    assert!(after.contains("Second version") && !after.contains("mode 6"));
+    assert_eq!(files_in(&dir), vec!["fig.svg".to_string()]);
+    // A failing render leaves the old file untouched and adds nothing.
+    let bad = Figure2d::new("bad").series(Series::new([[f64::NAN, 1.0]]));
+    assert!(write_svg(&bad, &path).is_err());
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), after);
+    assert_eq!(files_in(&dir), vec!["fig.svg".to_string()]);
+}
+
+#[test]
+fn equal_aspect_gives_the_same_pixel_scale_on_both_axes() {
+    // A unit square next to a long thin ellipse: without equal aspect the square is
+    // stretched; with it, the square is square in pixels.
+    let fig = Figure2d::new("equal")
+        .series(Series::new(ellipse(200, 10.0, 1.0)))
+        .series(Series::new([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]))
+        .legend(false)
+        .equal_aspect(true);
+    let layout = fig.layout().unwrap();
+    let (sx, sy) = layout.scale();
+    // Tolerance: exact up to floating point (the smaller range is widened analytically).
+    assert!((sx - sy).abs() < 1e-9 * sx, "scales {sx} and {sy}");
+    // The data still fits.
+    assert!(layout.x_range.0 <= -10.0 && layout.x_range.1 >= 10.0);
+    assert!(layout.y_range.0 <= -1.0 && layout.y_range.1 >= 1.0);
+    // In the SVG the square's polyline spans the same number of pixels both ways
+    // (within 1 px of rounding).
+    let svg = render_svg(&fig).unwrap();
+    let square = polylines(&svg, "#FF7F0E");
+    assert_eq!(square.len(), 1);
+    let xs: Vec<f64> = square[0].iter().map(|p| p.0).collect();
+    let ys: Vec<f64> = square[0].iter().map(|p| p.1).collect();
+    let w = xs.iter().cloned().fold(f64::MIN, f64::max) - xs.iter().cloned().fold(f64::MAX, f64::min);
+    let h = ys.iter().cloned().fold(f64::MIN, f64::max) - ys.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(w > 20.0 && (w - h).abs() <= 1.0, "square is {w} x {h} px");
+    let (px0, py0) = layout.to_pixel(0.0, 0.0);
+    assert!(square[0].iter().any(|p| (p.0 - px0).abs() <= 1.0 && (p.1 - py0).abs() <= 1.0));
+
+    // Without equal aspect the same square is clearly not square.
+    let stretched = fig.clone().equal_aspect(false);
+    let (sx, sy) = stretched.layout().unwrap().scale();
+    assert!(sy > 3.0 * sx);
+}
+
+#[test]
+fn the_legend_avoids_the_data() {
+    // Data fills the upper right; the legend goes to another corner.
+    let fig = Figure2d::new("corner")
+        .series(Series::new((0..50).map(|i| [1.0 - 0.01 * i as f64, 1.0])).label("top edge"))
+        .series(Series::new([[0.0, 0.0], [0.1, 0.05]]).label("low"));
+    let layout = fig.layout().unwrap();
+    let (lx, ly) = layout.legend_at.unwrap();
+    assert!(lx < layout.plot.left + layout.plot.width() / 2 || ly > layout.plot.top + 50);
+    // Data through every corner: the legend goes outside the plot.
+    let full = Figure2d::new("full")
+        .series(Series::new([[0.0, 0.0], [1.0, 1.0]]).label("diagonal"))
+        .series(Series::new([[0.0, 1.0], [1.0, 0.0]]).label("anti-diagonal"))
+        .series(Series::new([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]));
+    let layout = full.layout().unwrap();
+    assert!(layout.legend_at.unwrap().0 > layout.plot.right);
+}
+
+#[test]
+fn a_3d_figure_and_a_2x3_grid_are_written() {
+    let dir = tmp("fig3d");
+    let helix: Vec<[f64; 3]> = (0..500)
+        .map(|i| {
+            let t = i as f64 * 0.05;
+            [t.cos(), t.sin(), 0.1 * t]
+        })
+        .collect();
+    let fig = Figure3d::new("Halo-like helix")
+        .labels("x [km]", "y [km]", "z [km]")
+        .series(Series::new(helix).label("deputy"))
+        .markers(Markers::new([[0.0, 0.0, 0.0]]).label("chief").shape(MarkerShape::Star))
+        .view(25.0, 40.0)
+        .equal_aspect(true);
+    let path = write_svg(&fig, dir.join("helix.svg")).unwrap();
+    let svg = std::fs::read_to_string(path).unwrap();
+    for text in ["Halo-like helix", "x [km]", "y [km]", "z [km]", "deputy", "chief"] {
+        assert!(svg.contains(text), "missing {text}");
+    }
+    assert!(polylines(&svg, "#1F77B4").iter().any(|p| p.len() > 100));
+
+    let mut grid = Grid::new("Modal constants vs time", 2, 3);
+    for k in 1..=6 {
+        let s = Series::new((0..200).map(|i| [i as f64 * 10.0, (k as f64 * i as f64 * 0.03).sin()]));
+        grid = grid.panel(
+            Figure2d::new(format!("c{k}"))
+                .x_label("t [s]")
+                .y_label(format!("c{k} [km]"))
+                .series(s)
+                .vlines([500.0, 1500.0])
+                .legend(false),
+        );
+    }
+    let path = write_svg(&grid, dir.join("grid.svg")).unwrap();
+    let svg = std::fs::read_to_string(path).unwrap();
+    assert!(svg.contains("Modal constants vs time"));
+    for k in 1..=6 {
+        assert!(svg.contains(&format!("c{k} [km]")), "panel {k}");
+    }
+    assert_eq!(polylines(&svg, "#1F77B4").len(), 6, "one line per panel");
+    assert_eq!(files_in(&dir), vec!["grid.svg".to_string(), "helix.svg".to_string()]);
+}
+
+#[test]
+fn nan_points_are_dropped_and_break_the_line() {
+    let fig = Figure2d::new("gap")
+        .series(Series::new([[0.0, 0.0], [1.0, 1.0], [f64::NAN, 2.0], [2.0, 2.0], [3.0, 1.0]]));
+    let svg = render_svg(&fig).unwrap();
+    assert_eq!(polylines(&svg, "#1F77B4").len(), 2);
+}
+
+#[test]
+fn bad_figures_give_the_documented_errors_and_write_nothing() {
+    let dir = tmp("errors");
+    let empty = Figure2d::new("Empty").series(Series::new(Vec::<[f64; 2]>::new()).label("nothing"));
+    let err = write_svg(&empty, dir.join("a.svg")).unwrap_err();
+    assert!(matches!(err, PlotError::Empty { .. }));
+    assert_eq!(err.to_string(), "figure \"Empty\": series 1 (\"nothing\") has no points");
+
+    let nan = Figure2d::new("NaN").series(Series::new([[f64::NAN, 0.0], [1.0, f64::INFINITY]]));
+    let err = write_svg(&nan, dir.join("b.svg")).unwrap_err();
+    assert!(matches!(err, PlotError::NotFinite { count: 2, .. }));
+    assert!(err.to_string().contains("all 2 are NaN or infinite"), "{err}");
+
+    let nothing = Figure2d::new("blank");
+    assert!(matches!(write_svg(&nothing, dir.join("c.svg")), Err(PlotError::NothingToDraw { .. })));
+    let bad_grid = Grid::new("g", 1, 1)
+        .panel(Figure2d::new("1").series(Series::new([[0.0, 0.0]])))
+        .panel(Figure2d::new("2").series(Series::new([[0.0, 0.0]])));
+    assert!(matches!(write_svg(&bad_grid, dir.join("d.svg")), Err(PlotError::BadGrid { .. })));
+    let bad_vline = Figure2d::new("v").series(Series::new([[0.0, 0.0]])).vline(VLine::new(f64::NAN));
+    assert!(matches!(render_svg(&bad_vline), Err(PlotError::BadValue { .. })));
+    assert!(matches!(Series::xy(&[1.0, 2.0], &[1.0]), Err(PlotError::LengthMismatch { .. })));
+    assert!(!dir.exists(), "nothing created on error");
+
+    for bad in ["../x.svg", "a/../../x.svg", "/tmp/x.svg", "", "x.png"] {
+        let err = resolve_in(&dir, bad).unwrap_err();
+        assert!(matches!(err, PlotError::BadPath { .. }), "{bad}: {err}");
+    }
+    assert!(resolve_in(&dir, "../x.svg").unwrap_err().to_string().contains("`..` is refused"));
+    assert_eq!(resolve_in(&dir, "sub/fig").unwrap(), dir.join("sub/fig.svg"));
+}
+
+#[test]
+fn twenty_thousand_points_render_quickly() {
+    let pts: Vec<[f64; 2]> = (0..20_000)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            [t.cos() * (1.0 + 0.1 * t), t.sin()]
+        })
+        .collect();
+    let fig = Figure2d::new("20k").series(Series::new(pts.clone()).label("spiral")).series(
+        Series::new(pts.iter().map(|p| [p[0] * 0.5, p[1] * 0.5])).style(LineStyle::Dashed),
+    );
+    let _ = render_svg(&fig).unwrap(); // warm-up
+    let start = Instant::now();
+    let svg = render_svg(&fig).unwrap();
+    let elapsed = start.elapsed();
+    // Budget 100 ms (the test profile is optimised); typical is a few ms.
+    assert!(elapsed.as_millis() < 100, "took {elapsed:?}");
+    assert!(svg.contains("spiral"));
+}
+
+fn engine(dir: &Path) -> Relmo {
+    Relmo::new(Settings { out_dir: dir.to_path_buf(), ..Default::default() })
+}
+
+#[test]
+fn plot_through_the_engine_writes_into_the_output_folder() {
+    let dir = tmp("engine");
+    let relmo = engine(&dir);
+    let out = relmo
+        .eval(
+            "<t>",
+            &mut Scope::new(),
+            "plot(#{ file: \"a.svg\", series: [#{ x: [0, 1, 2], y: [0, 1, 4] }] })",
+        )
+        .unwrap();
+    assert_eq!(out.into_string().unwrap(), dir.join("a.svg").display().to_string());
+    assert!(std::fs::read_to_string(dir.join("a.svg")).unwrap().contains("<polyline"));
+
+    // Vec columns, points, markers, vlines, styles, 3D and a grid.
+    let code = r#"
+        let xs = vec([0, 1, 2, 3]);
+        let ys = vec([0, 1, 0, -1]);
+        plot(#{ file: "b", title: "Drift mode", x_label: "y [km]", y_label: "x [km]", equal: true,
+                series: [ #{ label: "mode 6", x: xs, y: ys, style: "dashed", color: "red", width: 3 },
+                          #{ points: [[0, 0], [3, 1]] } ],
+                markers: [ #{ label: "start", x: [0], y: [0], shape: "triangle" },
+                           #{ label: "burns", x: 1, y: 1, color: "red" } ],
+                vlines: [1.5, #{ x: 2.5, style: "dashed", color: "blue" }] });
+        plot(#{ file: "c.svg", kind: "3d", title: "3d", view: [30, 45],
+                series: [ #{ x: [0, 1, 2], y: [0, 1, 0], z: [0, 0.5, 1], label: "orbit" } ],
+                markers: [ #{ points: [[0, 0, 0]], shape: "star" } ] });
+        let panels = [];
+        for k in 1..=6 { panels.push(#{ title: `c${k}`, series: [#{ x: [0, 1], y: [0, k] }], vlines: [0.5] }); }
+        plot(#{ file: "d.svg", grid: [2, 3], title: "constants", panels: panels })
+    "#;
+    let _ = relmo.eval("<t>", &mut Scope::new(), code).unwrap();
+    assert_eq!(files_in(&dir), ["a.svg", "b.svg", "c.svg", "d.svg"]);
+    let b = std::fs::read_to_string(dir.join("b.svg")).unwrap();
+    assert!(b.contains("Drift mode") && b.contains("mode 6") && b.contains("burns"));
+    assert!(!polylines(&b, "#D62728").is_empty(), "red dashed series");
+}
+
+#[test]
+fn plot_errors_are_positioned_and_name_the_problem() {
+    let dir = tmp("engine-errors");
+    let relmo = engine(&dir);
+    let run = |code: &str| relmo.eval("<t>", &mut Scope::new(), code).unwrap_err();
+
+    let err = run("let x = 1;\nplot(#{ file: \"a.svg\", colour: \"red\", series: [#{ x: [0], y: [0] }] })");
+    assert_eq!(err.line, Some(2), "{err}");
+    assert!(err.message.contains("unknown option `colour`"), "{}", err.message);
+
+    let err = run("plot(#{ file: \"a.svg\", series: [#{ x: [0, 1], y: [0], labl: 1 }] })");
+    assert!(err.message.contains("unknown option `labl`"), "{}", err.message);
+    let err = run("plot(#{ file: \"a.svg\", series: [#{ x: [0, 1], y: [0] }] })");
+    assert!(err.message.contains("same length, got 2, 1"), "{}", err.message);
+    let err = run("plot(#{ file: \"../a.svg\", series: [#{ x: [0], y: [0] }] })");
+    assert!(err.message.contains("`..` is refused"), "{}", err.message);
+    let err = run("plot(#{ file: \"/tmp/a.svg\", series: [#{ x: [0], y: [0] }] })");
+    assert!(err.message.contains("absolute paths are refused"), "{}", err.message);
+    let err = run("plot(#{ file: \"a.svg\", series: [#{ x: [], y: [] }] })");
+    assert!(err.message.contains("has no points"), "{}", err.message);
+    let err = run("plot(#{ file: \"a.svg\", series: [#{ x: [0], y: [0], style: \"wavy\" }] })");
+    assert!(err.message.contains("unknown line style \"wavy\""), "{}", err.message);
+    let err = run("plot(#{ series: [#{ x: [0], y: [0] }] })");
+    assert!(err.message.contains("missing option `file`"), "{}", err.message);
+    let err = run("plot(#{ file: \"a.svg\", view: [1, 2], series: [#{ x: [0], y: [0] }] })");
+    assert!(err.message.contains("unknown option `view`"), "{}", err.message);
+    assert!(!dir.exists(), "nothing written on error");
+
+    let doc = relmo.doc(Some("plot"));
+    assert!(doc.contains("plot(options: Map) -> String") || doc.contains("plot("), "{doc}");
+    for key in ["file", "kind", "equal", "vlines", "panels", "shape", "style"] {
+        assert!(doc.contains(key), "doc lists `{key}`");
+    }
+}
