@@ -10,16 +10,36 @@ use rhai::Scope;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// A fresh folder per test (left behind on purpose, so the figures can be looked at).
-fn tmp(name: &str) -> PathBuf {
+/// A fresh folder per test, removed when the test passes (set `RELMO_KEEP_PLOTS=1` to keep
+/// the figures and look at them).
+struct Tmp(PathBuf);
+
+impl Drop for Tmp {
+    fn drop(&mut self) {
+        if std::env::var_os("RELMO_KEEP_PLOTS").is_none() && !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+impl std::ops::Deref for Tmp {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+fn tmp(name: &str) -> Tmp {
     let dir = std::env::temp_dir().join(format!("relmo-plot-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    dir
+    Tmp(dir)
 }
 
 fn files_in(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into()).collect())
+        .map(|rd| {
+            rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into()).collect()
+        })
         .unwrap_or_default();
     names.sort();
     names
@@ -51,7 +71,9 @@ fn two_series_figure() -> Figure2d {
 fn polylines(svg: &str, color: &str) -> Vec<Vec<(f64, f64)>> {
     svg.split("<polyline")
         .skip(1)
-        .filter(|el| el.split("/>").next().is_some_and(|e| e.contains(&format!("stroke=\"{color}\""))))
+        .filter(|el| {
+            el.split("/>").next().is_some_and(|e| e.contains(&format!("stroke=\"{color}\"")))
+        })
         .filter_map(|el| {
             let pts = el.split("points=\"").nth(1)?.split('"').next()?;
             Some(
@@ -73,13 +95,14 @@ fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
     assert_eq!(path, dir.join("fig.svg"));
     let svg = std::fs::read_to_string(&path).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "not an SVG document");
-    // Balanced elements: every opened tag is closed or self-closing.
-    let opens = svg.matches('<').count();
-    let closes = svg.matches("/>").count() + svg.matches("</").count();
-    assert_eq!(opens, 2 * svg.matches("</").count() + svg.matches("/>").count(), "unbalanced tags");
-    assert!(closes > 0);
+    // Balanced elements: each is self-closing (one `<`) or opened and closed (two `<`).
+    let elements = svg.matches("/>").count() + svg.matches("</").count();
+    assert_eq!(svg.matches('<').count(), elements + svg.matches("</").count(), "unbalanced tags");
     for text in ["Relative orbit, 3 orbits", "y [km]", "x [km]", "mode 1", "mode 6"] {
-        assert!(svg.contains(&format!(">\n{text}\n<")) || svg.contains(text), "missing text {text}");
+        assert!(
+            svg.contains(&format!(">\n{text}\n<")) || svg.contains(text),
+            "missing text {text}"
+        );
     }
     for text in ["initial point", "mid-orbit", "chief", "start"] {
         assert!(svg.contains(text), "missing legend entry {text}");
@@ -148,8 +171,10 @@ fn equal_aspect_gives_the_same_pixel_scale_on_both_axes() {
     assert_eq!(square.len(), 1);
     let xs: Vec<f64> = square[0].iter().map(|p| p.0).collect();
     let ys: Vec<f64> = square[0].iter().map(|p| p.1).collect();
-    let w = xs.iter().cloned().fold(f64::MIN, f64::max) - xs.iter().cloned().fold(f64::MAX, f64::min);
-    let h = ys.iter().cloned().fold(f64::MIN, f64::max) - ys.iter().cloned().fold(f64::MAX, f64::min);
+    let w =
+        xs.iter().cloned().fold(f64::MIN, f64::max) - xs.iter().cloned().fold(f64::MAX, f64::min);
+    let h =
+        ys.iter().cloned().fold(f64::MIN, f64::max) - ys.iter().cloned().fold(f64::MAX, f64::min);
     assert!(w > 20.0 && (w - h).abs() <= 1.0, "square is {w} x {h} px");
     let (px0, py0) = layout.to_pixel(0.0, 0.0);
     assert!(square[0].iter().any(|p| (p.0 - px0).abs() <= 1.0 && (p.1 - py0).abs() <= 1.0));
@@ -202,7 +227,8 @@ fn a_3d_figure_and_a_2x3_grid_are_written() {
 
     let mut grid = Grid::new("Modal constants vs time", 2, 3);
     for k in 1..=6 {
-        let s = Series::new((0..200).map(|i| [i as f64 * 10.0, (k as f64 * i as f64 * 0.03).sin()]));
+        let s =
+            Series::new((0..200).map(|i| [i as f64 * 10.0, (k as f64 * i as f64 * 0.03).sin()]));
         grid = grid.panel(
             Figure2d::new(format!("c{k}"))
                 .x_label("t [s]")
@@ -224,8 +250,13 @@ fn a_3d_figure_and_a_2x3_grid_are_written() {
 
 #[test]
 fn nan_points_are_dropped_and_break_the_line() {
-    let fig = Figure2d::new("gap")
-        .series(Series::new([[0.0, 0.0], [1.0, 1.0], [f64::NAN, 2.0], [2.0, 2.0], [3.0, 1.0]]));
+    let fig = Figure2d::new("gap").series(Series::new([
+        [0.0, 0.0],
+        [1.0, 1.0],
+        [f64::NAN, 2.0],
+        [2.0, 2.0],
+        [3.0, 1.0],
+    ]));
     let svg = render_svg(&fig).unwrap();
     assert_eq!(polylines(&svg, "#1F77B4").len(), 2);
 }
@@ -249,7 +280,8 @@ fn bad_figures_give_the_documented_errors_and_write_nothing() {
         .panel(Figure2d::new("1").series(Series::new([[0.0, 0.0]])))
         .panel(Figure2d::new("2").series(Series::new([[0.0, 0.0]])));
     assert!(matches!(write_svg(&bad_grid, dir.join("d.svg")), Err(PlotError::BadGrid { .. })));
-    let bad_vline = Figure2d::new("v").series(Series::new([[0.0, 0.0]])).vline(VLine::new(f64::NAN));
+    let bad_vline =
+        Figure2d::new("v").series(Series::new([[0.0, 0.0]])).vline(VLine::new(f64::NAN));
     assert!(matches!(render_svg(&bad_vline), Err(PlotError::BadValue { .. })));
     assert!(matches!(Series::xy(&[1.0, 2.0], &[1.0]), Err(PlotError::LengthMismatch { .. })));
     assert!(!dir.exists(), "nothing created on error");
@@ -270,9 +302,9 @@ fn twenty_thousand_points_render_quickly() {
             [t.cos() * (1.0 + 0.1 * t), t.sin()]
         })
         .collect();
-    let fig = Figure2d::new("20k").series(Series::new(pts.clone()).label("spiral")).series(
-        Series::new(pts.iter().map(|p| [p[0] * 0.5, p[1] * 0.5])).style(LineStyle::Dashed),
-    );
+    let fig = Figure2d::new("20k")
+        .series(Series::new(pts.clone()).label("spiral"))
+        .series(Series::new(pts.iter().map(|p| [p[0] * 0.5, p[1] * 0.5])).style(LineStyle::Dashed));
     let _ = render_svg(&fig).unwrap(); // warm-up
     let start = Instant::now();
     let svg = render_svg(&fig).unwrap();
@@ -330,7 +362,9 @@ fn plot_errors_are_positioned_and_name_the_problem() {
     let relmo = engine(&dir);
     let run = |code: &str| relmo.eval("<t>", &mut Scope::new(), code).unwrap_err();
 
-    let err = run("let x = 1;\nplot(#{ file: \"a.svg\", colour: \"red\", series: [#{ x: [0], y: [0] }] })");
+    let err = run(
+        "let x = 1;\nplot(#{ file: \"a.svg\", colour: \"red\", series: [#{ x: [0], y: [0] }] })",
+    );
     assert_eq!(err.line, Some(2), "{err}");
     assert!(err.message.contains("unknown option `colour`"), "{}", err.message);
 

@@ -121,9 +121,32 @@ impl PixelRect {
     }
 }
 
-/// Split a polyline at non-finite points, clip it to `rect` and round to pixels, dropping
-/// repeated pixels (a 20k-point orbit becomes a few thousand distinct vertices).
+/// Drop vertices closer than `min_px` to the previous kept one (keeping breaks and the last
+/// point of every run): dense samples rounded to whole pixels would draw a staircase.
+pub(crate) fn thin(points: &[(f64, f64)], min_px: f64) -> Vec<(f64, f64)> {
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(points.len().min(4096));
+    let mut last: Option<(f64, f64)> = None;
+    for (i, p) in points.iter().enumerate() {
+        let run_ends = !matches!(points.get(i + 1), Some(q) if finite(q));
+        if !finite(p) {
+            out.push(*p);
+            last = None;
+            continue;
+        }
+        let far = !matches!(last, Some(l) if (p.0 - l.0).hypot(p.1 - l.1) < min_px);
+        if far || run_ends {
+            out.push(*p);
+            last = Some(*p);
+        }
+    }
+    out
+}
+
+/// Split a polyline at non-finite points, thin it, clip it to `rect` and round to pixels,
+/// dropping repeated pixels (a 20k-point orbit becomes a few hundred vertices).
 pub(crate) fn clipped_paths(points: &[(f64, f64)], rect: &PixelRect) -> Vec<Vec<Px>> {
+    let points = &thin(points, 3.0)[..];
     let rect = rect.inflate(1);
     let mut paths: Vec<Vec<Px>> = Vec::new();
     let mut current: Vec<Px> = Vec::new();
@@ -349,7 +372,13 @@ pub(crate) fn tick_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
             return "0".to_string();
         }
         if scientific {
-            return format!("{v:.2e}");
+            let s = format!("{v:.2e}");
+            return match s.split_once('e') {
+                Some((m, e)) if m.contains('.') => {
+                    format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+                }
+                _ => s,
+            };
         }
         let s = format!("{v:.decimals$}");
         let s = if s.contains('.') {

@@ -390,7 +390,7 @@ impl Figure2d {
         let xf = draw::tick_formatter(xr.0, xr.1);
         let yf = draw::tick_formatter(yr.0, yr.1);
         let nx = (p.width() / 90).clamp(2, 10) as usize;
-        let ny = (p.height() / 60).clamp(2, 10) as usize;
+        let ny = (p.height() / 45).clamp(3, 10) as usize;
         chart
             .configure_mesh()
             .x_desc(self.x_label.as_str())

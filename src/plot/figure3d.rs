@@ -214,14 +214,15 @@ impl Figure3d {
         )?;
 
         let [xr, yr, zr] = self.ranges();
-        // plotters' 3D axes are (horizontal, vertical, depth): data (x, y, z) goes to
-        // plotters (x, z, y) so that z points up.
+        // plotters' 3D axes are (horizontal, vertical, depth), a right-handed set: data
+        // (x, y, z) goes to plotters (y, z, x), a cyclic permutation, so that z points up
+        // and the frame stays right-handed.
         let mut chart = ChartBuilder::on(area)
             .margin_top(top)
             .margin_left(20)
             .margin_bottom(20)
             .margin_right(reserve + 20)
-            .build_cartesian_3d(xr.0..xr.1, zr.0..zr.1, yr.0..yr.1)
+            .build_cartesian_3d(yr.0..yr.1, zr.0..zr.1, xr.0..xr.1)
             .map_err(draw::render_err)?;
         let (elevation, azimuth) = (self.view.0.to_radians(), self.view.1.to_radians());
         chart.with_projection(|mut pb| {
@@ -235,9 +236,9 @@ impl Figure3d {
         let zf = draw::tick_formatter(zr.0, zr.1);
         chart
             .configure_axes()
-            .x_formatter(&xf)
+            .x_formatter(&yf)
             .y_formatter(&zf)
-            .z_formatter(&yf)
+            .z_formatter(&xf)
             .x_labels(5)
             .y_labels(5)
             .z_labels(5)
@@ -252,32 +253,33 @@ impl Figure3d {
         let plotting = chart.plotting_area();
         let project = |p: &[f64; 3]| -> Option<Px> {
             if p.iter().all(|v| v.is_finite()) {
-                let (x, y) = plotting.map_coordinate(&(p[0], p[2], p[1]));
+                let (x, y) = plotting.map_coordinate(&(p[1], p[2], p[0]));
                 Some((x - base.0, y - base.1))
             } else {
                 None
             }
         };
 
-        // Axis titles: beyond the middle of a bottom edge, away from the box centre.
+        // Axis titles: x and y beyond the middle of the front bottom edge, away from the
+        // box centre; z above the top of the leftmost vertical edge (where its ticks are).
         let centre = project(&[0.5 * (xr.0 + xr.1), 0.5 * (yr.0 + yr.1), 0.5 * (zr.0 + zr.1)]);
-        let label_at = |candidates: [[f64; 3]; 2], pick_low: bool| -> Option<Px> {
-            let pts: Vec<Px> = candidates.iter().filter_map(|c| project(c)).collect();
-            let best = if pick_low {
-                pts.iter().max_by_key(|p| p.1)
-            } else {
-                pts.iter().min_by_key(|p| p.0)
-            }?;
+        let bottom_label = |candidates: [[f64; 3]; 2]| -> Option<Px> {
+            let best = candidates.iter().filter_map(&project).max_by_key(|p| p.1)?;
             let c = centre?;
             let (dx, dy) = ((best.0 - c.0) as f64, (best.1 - c.1) as f64);
             let n = (dx * dx + dy * dy).sqrt().max(1.0);
             Some((best.0 + (dx / n * 45.0) as i32, best.1 + (dy / n * 45.0) as i32))
         };
-        let (xm, ym, zm) = (0.5 * (xr.0 + xr.1), 0.5 * (yr.0 + yr.1), 0.5 * (zr.0 + zr.1));
+        let (xm, ym) = (0.5 * (xr.0 + xr.1), 0.5 * (yr.0 + yr.1));
+        let z_label = [(xr.0, yr.0), (xr.0, yr.1), (xr.1, yr.0), (xr.1, yr.1)]
+            .iter()
+            .filter_map(|&(x, y)| project(&[x, y, zr.1]))
+            .min_by_key(|p| p.0)
+            .map(|(x, y)| (x, y - 22));
         let labels = [
-            (&self.x_label, label_at([[xm, yr.0, zr.0], [xm, yr.1, zr.0]], true)),
-            (&self.y_label, label_at([[xr.0, ym, zr.0], [xr.1, ym, zr.0]], true)),
-            (&self.z_label, label_at([[xr.0, yr.0, zm], [xr.1, yr.1, zm]], false)),
+            (&self.x_label, bottom_label([[xm, yr.0, zr.0], [xm, yr.1, zr.0]])),
+            (&self.y_label, bottom_label([[xr.0, ym, zr.0], [xr.1, ym, zr.0]])),
+            (&self.z_label, z_label),
         ];
         for (text, at) in labels {
             if let Some(at) = at {
@@ -287,26 +289,28 @@ impl Figure3d {
 
         for (i, s) in self.series.iter().enumerate() {
             let color = s.color.unwrap_or_else(|| Color::cycle(i));
-            let mut path: Vec<Px> = Vec::new();
-            for p in &s.points {
-                match project(p) {
-                    Some(px) if path.last() != Some(&px) => path.push(px),
-                    Some(_) => {}
-                    None => {
-                        if !path.is_empty() {
-                            draw::draw_path(area, &path, s.style, color, s.width)?;
-                            path.clear();
-                        }
+            let projected: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .map(|p| project(p).map_or((f64::NAN, f64::NAN), |(x, y)| (x as f64, y as f64)))
+                .collect();
+            let thinned = draw::thin(&projected, 3.0);
+            for run in thinned.split(|p| !p.0.is_finite()) {
+                let mut path: Vec<Px> = Vec::with_capacity(run.len());
+                for p in run {
+                    let px = (p.0 as i32, p.1 as i32);
+                    if path.last() != Some(&px) {
+                        path.push(px);
                     }
                 }
-            }
-            if !path.is_empty() {
-                draw::draw_path(area, &path, s.style, color, s.width)?;
+                if !path.is_empty() {
+                    draw::draw_path(area, &path, s.style, color, s.width)?;
+                }
             }
         }
         for m in &self.markers {
             let color = m.color.unwrap_or(Color::BLACK);
-            for px in m.points.iter().filter_map(|p| project(p)) {
+            for px in m.points.iter().filter_map(&project) {
                 draw::draw_marker(area, px, m.shape, m.size, color)?;
             }
         }

@@ -185,7 +185,7 @@ fn grid(o: &Options) -> RhaiResult<Grid> {
 }
 
 fn count(x: f64, what: &str) -> RhaiResult<usize> {
-    if x >= 1.0 && x <= 50.0 && x.fract() == 0.0 {
+    if (1.0..=50.0).contains(&x) && x.fract() == 0.0 {
         Ok(x as usize)
     } else {
         Err(runtime_error(format!("{what} must be a whole number 1..=50, got {x}")))
