@@ -249,6 +249,23 @@ fn a_3d_figure_and_a_2x3_grid_are_written() {
 }
 
 #[test]
+fn cramped_figures_render_without_panicking() {
+    let panel = Figure2d::new("a long panel title")
+        .x_label("t [s]")
+        .y_label("c [km]")
+        .series(Series::new([[0.0, 0.0], [1.0, 1.0]]).label("a label longer than the panel"));
+    let mut grid = Grid::new("tiny cells", 5, 5).size(200, 200);
+    for _ in 0..25 {
+        grid = grid.panel(panel.clone());
+    }
+    assert!(render_svg(&grid).is_ok());
+    assert!(render_svg(&panel.clone().size(100, 100).equal_aspect(true)).is_ok());
+    let flat = Figure3d::new("").series(Series::new([[1.0, 1.0, 1.0]])).size(100, 100);
+    assert!(render_svg(&flat).is_ok());
+    assert!(matches!(render_svg(&panel.size(50, 50)), Err(PlotError::BadValue { .. })));
+}
+
+#[test]
 fn nan_points_are_dropped_and_break_the_line() {
     let fig = Figure2d::new("gap").series(Series::new([
         [0.0, 0.0],

@@ -61,7 +61,7 @@ pub enum PlotError {
         known: String,
     },
     /// A grid whose panels do not fit.
-    #[error("grid {rows}x{cols} cannot hold {panels} panels (need 1..={rows}x{cols} panels, rows and cols >= 1)")]
+    #[error("grid {rows}x{cols} cannot hold {panels} panels (need 1..={rows}x{cols} panels, rows and cols in 1..=50)")]
     BadGrid {
         /// Rows.
         rows: usize,

@@ -61,7 +61,8 @@ impl Grid {
     /// Check the shape and every panel.
     pub fn validate(&self) -> Result<(), PlotError> {
         let n = self.panels.len();
-        if self.rows == 0 || self.cols == 0 || n == 0 || n > self.rows.saturating_mul(self.cols) {
+        let shape_ok = (1..=50).contains(&self.rows) && (1..=50).contains(&self.cols);
+        if !shape_ok || n == 0 || n > self.rows * self.cols {
             return Err(PlotError::BadGrid { rows: self.rows, cols: self.cols, panels: n });
         }
         self.panels.iter().try_for_each(Figure2d::validate)
