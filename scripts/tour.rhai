@@ -37,3 +37,14 @@ let halo0 = [1.070065584137696, 0, 0.201560570477268, 0, -0.186035812031924, 0];
 let period = 2.188611244561926;
 print("L2 at x = " + em.lpoint(2)[0] + " LU; halo period " + em.tu_to_days(period) + " d; Jacobi " + em.jacobi(halo0));
 check("halo closes after one period [LU]", (em.propagate(halo0, period) - vec(halo0)).norm(), 0.0, 1e-9);
+
+// Plots are SVG files in the output folder (--out DIR, default out/).
+let states = em.trajectory(halo0, period, 300);
+let xs = states.map(|s| s[0]);
+let zs = states.map(|s| s[2]);
+let file = plot(#{ file: "tour_halo_xz.svg", title: "Stable northern L2 halo (T = 9.504 d)",
+    x_label: "x [LU]", y_label: "z [LU]", equal: true,
+    series: [#{ label: "halo", x: xs, y: zs }],
+    markers: [#{ label: "L2", x: [em.lpoint(2)[0]], y: [0.0], shape: "x" },
+              #{ label: "apolune (epoch)", x: [halo0[0]], y: [halo0[2]], shape: "dot" }] });
+print("wrote " + file);
