@@ -11,6 +11,7 @@
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
+//! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
@@ -56,6 +57,7 @@ pub mod engine;
 pub mod errors;
 pub mod kepler;
 pub mod modes;
+pub mod plan;
 pub mod plot;
 pub mod resolver;
 pub mod units;
