@@ -3,6 +3,7 @@
 
 use super::args::{number, Options};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::modes::Modes;
 use super::vecmat::{Matrix, Vector};
 use crate::astro::constants::{self, Body};
 use crate::astro::dynamics::j2::J2Gravity;
@@ -13,9 +14,14 @@ use crate::astro::elements::oe_diff::{
 };
 use crate::astro::integrate::{propagate, Options as IntegrationOptions};
 use crate::astro::kepler::Elements;
+use crate::astro::modes::cartesian::CartesianModes;
+use crate::astro::modes::cw::CwModes;
+use crate::astro::modes::kepler::{nearby_chief, SphericalModes};
+use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::{Result, Vec6};
 use nalgebra::DMatrix;
 use rhai::{Dynamic, Engine, Map};
+use std::rc::Rc;
 
 /// The script type `Kepler`: a chief orbit about a body, two-body or with J2.
 #[derive(Debug, Clone)]
@@ -77,6 +83,82 @@ fn delta_from(map: &Map) -> RhaiResult<DeltaElements> {
         o.number_or("df", 0.0)?,
     )
     .script()
+}
+
+/// Largest eccentricity the CW modes accept (their error is O(e)).
+pub const CW_MAX_ECCENTRICITY: f64 = 1e-3;
+
+/// The mode families a Keplerian chief offers.
+pub const MODE_FAMILIES: [&str; 3] = ["spherical", "cartesian", "cw"];
+
+/// Build the modes of a chief: `kind` one of [`MODE_FAMILIES`] (or "auto": CW for e = 0, else
+/// spherical), normalised by Eq. 26 unless `normalize` is false; `epsilon` replaces a singular
+/// chief by the paper's nearby chief ([`nearby_chief`]).
+pub fn chief_modes(
+    chief: &KeplerChief,
+    kind: &str,
+    normalize: bool,
+    epsilon: Option<f64>,
+) -> RhaiResult<Modes> {
+    let mu = chief.body.mu;
+    let mut el = chief.elements;
+    if let Some(eps) = epsilon {
+        el = nearby_chief(&el, eps).script()?;
+    }
+    let kind = match kind {
+        "auto" if el.e == 0.0 => "cw",
+        "auto" => "spherical",
+        k => k,
+    };
+    let (inner, what): (Result<Rc<dyn FundamentalSolutions>>, &str) = match kind {
+        "spherical" => {
+            if el.e == 0.0 {
+                return Err(runtime_error(
+                        "modes(\"spherical\"): the chief is circular (e = 0), where the spherical modes are singular (B&S Eq. 23 needs e sin f0 != 0); use modes(\"cw\"), or modes(\"spherical\", #{ epsilon: 1e-6 }) for a nearby eccentric chief",
+                    ));
+            }
+            let m = SphericalModes::new(&el, mu, 0.0).script()?;
+            (wrap(m, normalize), "spherical Keplerian modes")
+        }
+        "cartesian" => {
+            let m = CartesianModes::new(&el, mu, 0.0).script()?;
+            (wrap(m, normalize), "Cartesian Keplerian modes")
+        }
+        "cw" => {
+            if el.e > CW_MAX_ECCENTRICITY {
+                return Err(runtime_error(format!(
+                        "modes(\"cw\"): the CW modes need a circular chief (e <= {CW_MAX_ECCENTRICITY}), got e = {}; use modes(\"spherical\") or modes(\"cartesian\")",
+                        el.e
+                    )));
+            }
+            let m = CwModes::new(el.mean_motion(mu), 0.0).script()?;
+            (wrap(m, normalize), "CW modes")
+        }
+        other => {
+            return Err(runtime_error(format!(
+                "modes: unknown modes \"{other}\" (known: {})",
+                MODE_FAMILIES.join(", ")
+            )))
+        }
+    };
+    let label = format!(
+        "{what}{}{}",
+        if normalize { ", normalised (Eq. 26)" } else { ", unnormalised" },
+        if el != chief.elements { ", nearby chief (epsilon)" } else { "" }
+    );
+    Ok(Modes::new(inner.script()?, label, "km", "s"))
+}
+
+fn wrap<F: FundamentalSolutions + 'static>(
+    m: F,
+    normalize: bool,
+) -> Result<Rc<dyn FundamentalSolutions>> {
+    Ok(if normalize { Rc::new(Normalized::new(m)?) } else { Rc::new(m) })
+}
+
+fn modes_with(chief: &KeplerChief, kind: &str, map: &Map) -> RhaiResult<Modes> {
+    let o = Options::new(map, "modes", &["normalize", "epsilon"])?;
+    chief_modes(chief, kind, o.bool_or("normalize", true)?, o.number_opt("epsilon")?)
 }
 
 fn vec6(x: &Vec6) -> Vector {
@@ -210,6 +292,15 @@ pub fn register(engine: &mut Engine) {
             let phi = stm.final_stm();
             Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| phi[(i, j)])))
         });
+    reg!(engine, "modes", ["chief: Kepler", "Modes"],
+        "The chief's modes, normalised (B&S Eq. 26): spherical Keplerian modes (Eq. 17-25), or CW modes (Eq. 15) for e = 0.",
+        |c: &mut KeplerChief| chief_modes(c, "auto", true, None));
+    reg!(engine, "modes", ["chief: Kepler", "kind: string", "Modes"],
+        "The chief's modes of one family: \"spherical\" (B&S Eq. 17-25), \"cartesian\" (Fig. 5) or \"cw\" (Eq. 15), normalised (Eq. 26).",
+        |c: &mut KeplerChief, kind: &str| chief_modes(c, kind, true, None));
+    reg!(engine, "modes", ["chief: Kepler", "kind: string", "options: map", "Modes"],
+        "Modes with options: `normalize: false` for the unnormalised modes; `epsilon: 1e-6` replaces a singular chief (e sin f0 = 0, or e = 0) by the paper's nearby chief (|e sin f0| = epsilon, theta0 kept).",
+        |c: &mut KeplerChief, kind: &str, options: Map| modes_with(c, kind, &options));
     reg!(
         engine,
         "to_string",

@@ -2,10 +2,11 @@
 //! `ModalConstants` (c, 0-based: `c[0]` is c1). Constructors live with their chiefs
 //! (`chief.modes()`, `orbit.modes()`); everything here works for every kind of modes.
 
-use super::args::{number, vector};
+use super::args::{number, vector, Options};
 use super::checks::fmt_num;
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::vecmat::{Matrix, Vector};
+use crate::astro::modes::sweep::{sample_times, sweep};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::Vec6;
 use nalgebra::DMatrix;
@@ -124,6 +125,34 @@ fn index(i: INT) -> RhaiResult<usize> {
     }
 }
 
+fn floats(xs: impl Iterator<Item = f64>) -> Dynamic {
+    Dynamic::from(xs.map(Dynamic::from_float).collect::<Array>())
+}
+
+/// A map of columns t, x, y, z, xdot, ydot, zdot from sampled states.
+fn columns(times: &[f64], states: &[Vec6]) -> rhai::Map {
+    let mut m = rhai::Map::new();
+    m.insert("t".into(), floats(times.iter().copied()));
+    for (k, name) in ["x", "y", "z", "xdot", "ydot", "zdot"].iter().enumerate() {
+        m.insert((*name).into(), floats(states.iter().map(|s| s[k])));
+    }
+    m
+}
+
+fn orbit_options(map: &rhai::Map, what: &str, extra: &[&str]) -> RhaiResult<(f64, usize)> {
+    let mut known = vec!["orbits", "points"];
+    known.extend_from_slice(extra);
+    let o = Options::new(map, what, &known)?;
+    let orbits = o.number_or("orbits", 1.0)?;
+    let points = o.number_or("points", 400.0)?;
+    if !((2.0..=1e6).contains(&points) && points.fract() == 0.0) {
+        return Err(runtime_error(format!(
+            "{what}: points = {points} must be an integer in 2..=1000000"
+        )));
+    }
+    Ok((orbits, points as usize))
+}
+
 /// Register `Modes` and `ModalConstants`.
 pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Modes>("Modes");
@@ -183,6 +212,52 @@ pub fn register(engine: &mut Engine) {
             Ok(vec6(&p.column(k as usize - 1).into_owned()))
         }
     );
+    reg!(engine, "trajectory", ["modes: Modes", "c: ModalConstants|Vec", "options: map", "map"],
+        "x(t) = Psi(t) c sampled over `orbits` periods from the epoch (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot, ready for `plot`.",
+        |m: &mut Modes, c: Dynamic, options: rhai::Map| {
+            let c = six(&c, "trajectory: c")?;
+            let (orbits, points) = orbit_options(&options, "trajectory", &[])?;
+            let times = sample_times(m.inner.as_ref(), orbits, points).script()?;
+            let states = times.iter().map(|t| m.inner.state(&c, *t)).collect::<crate::astro::Result<Vec<_>>>().script()?;
+            Ok(columns(&times, &states))
+        });
+    reg!(engine, "mode_trajectory", ["modes: Modes", "k: int", "options: map", "map"],
+        "Mode k (1..6) sampled over `orbits` periods (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot.",
+        |m: &mut Modes, k: INT, options: rhai::Map| {
+            if !(1..=6).contains(&k) {
+                return Err(runtime_error(format!("mode_trajectory: k = {k} must be 1..6 (modes are numbered as in the papers)")));
+            }
+            let mut c = Vec6::zeros();
+            c[k as usize - 1] = 1.0;
+            let (orbits, points) = orbit_options(&options, "mode_trajectory", &[])?;
+            let times = sample_times(m.inner.as_ref(), orbits, points).script()?;
+            let states = times.iter().map(|t| m.inner.state(&c, *t)).collect::<crate::astro::Result<Vec<_>>>().script()?;
+            Ok(columns(&times, &states))
+        });
+    reg!(engine, "sweep", ["modes: Modes", "c: ModalConstants|Vec", "options: map", "array"],
+        "B&S Fig. 7-9 design sweep: vary constant `index` (0-based, 0 is c1) over `values`; `rescale: true` keeps norm(c) (Fig. 8-9); `orbits` (1), `points` (400). Returns one map per value: value, c, t, x, y, z, xdot, ydot, zdot, start (x at t0, the dot), mid (x at t0 + T/2, the cross).",
+        |m: &mut Modes, c: Dynamic, options: rhai::Map| {
+            let c = six(&c, "sweep: c")?;
+            let (orbits, points) = orbit_options(&options, "sweep", &["index", "values", "rescale"])?;
+            let o = Options::new(&options, "sweep", &["orbits", "points", "index", "values", "rescale"])?;
+            let index = o.number("index")?;
+            if !(0.0..=5.0).contains(&index) || index.fract() != 0.0 {
+                return Err(runtime_error(format!("sweep: index = {index} must be 0..5 (0 is c1, as c[0])")));
+            }
+            let values = match o.get("values") {
+                Some(v) => vector(v, "sweep: values")?.iter().copied().collect::<Vec<f64>>(),
+                None => return Err(runtime_error("sweep: missing option `values` (e.g. values: linspace(-10, 10, 9))")),
+            };
+            let sw = sweep(m.inner.as_ref(), &c, index as usize, &values, o.bool_or("rescale", false)?, orbits, points).script()?;
+            Ok(sw.curves.iter().map(|cv| {
+                let mut map = columns(&sw.times, &cv.states);
+                map.insert("value".into(), Dynamic::from_float(cv.value));
+                map.insert("c".into(), Dynamic::from(m.wrap(cv.c)));
+                map.insert("start".into(), Dynamic::from(vec6(&cv.start)));
+                map.insert("mid".into(), Dynamic::from(vec6(&cv.mid)));
+                Dynamic::from(map)
+            }).collect::<Array>())
+        });
     getter!(
         engine,
         "Modes",

@@ -14,6 +14,11 @@
 
 use crate::astro::{Error, Mat6, Result, Vec6};
 
+pub mod cartesian;
+pub mod cw;
+pub mod kepler;
+pub mod sweep;
+
 /// What a mode does over time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ModeKind {
@@ -96,6 +101,14 @@ pub fn solve(psi: &Mat6, x: &Vec6, t: f64) -> Result<Vec6> {
     psi.lu().solve(x).ok_or_else(|| Error::Singular {
         what: "fundamental-solution matrix",
         reason: format!("Psi(t = {t}) could not be factorised"),
+    })
+}
+
+/// Solve A X = B for a 6x6 X (a basis change), refusing a singular A.
+pub fn solve_matrix(a: &Mat6, b: &Mat6, what: &'static str) -> Result<Mat6> {
+    a.lu().solve(b).filter(|x| x.iter().all(|v| v.is_finite())).ok_or_else(|| Error::Singular {
+        what,
+        reason: "the matrix could not be factorised".into(),
     })
 }
 
@@ -202,5 +215,9 @@ impl<F: FundamentalSolutions> FundamentalSolutions for Normalized<F> {
     }
     fn eigenvalues(&self) -> Vec<(f64, f64)> {
         self.inner.eigenvalues()
+    }
+    /// Eq. 26: c_bar_i = c_i ||psi_i||, from the inner modes' constants.
+    fn constants(&self, x: &Vec6, t: f64) -> Result<Vec6> {
+        Ok(self.inner.constants(x, t)?.component_mul(&self.scale))
     }
 }
