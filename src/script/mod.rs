@@ -12,6 +12,7 @@
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
+//! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -57,6 +58,7 @@ pub mod errors;
 pub mod kepler;
 pub mod modes;
 pub mod plot;
+pub mod plot_modes;
 pub mod resolver;
 pub mod units;
 pub mod vecmat;
