@@ -11,6 +11,13 @@
 //! Control (B_c(t) = Psi(t)^-1 [0; I]), design sweeps, plots and the J2 variation of
 //! parameters are written once against this trait. [`Normalized`] scales each mode so its
 //! largest position norm over exactly one chief period from the epoch is 1 (B&S Eq. 26).
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `cw.rs` | CW modes of a circular chief (Eq. 14-16) |
+//! | `kepler.rs` | the analytic Keplerian linear motion and the spherical modes (Eq. 17-25, errata) |
+//! | `cartesian.rs` | the Cartesian Keplerian Jordan basis (Fig. 5; derivation in its doc) |
+//! | `sweep.rs` | design sweeps with re-scaling and the t0 / T/2 markers (Fig. 7-9) |
 
 use crate::astro::{Error, Mat6, Result, Vec6};
 
