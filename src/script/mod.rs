@@ -13,6 +13,7 @@
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
+//! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -59,6 +60,7 @@ pub mod kepler;
 pub mod modes;
 pub mod plan;
 pub mod plot;
+pub mod plot_modes;
 pub mod resolver;
 pub mod units;
 pub mod vecmat;
