@@ -289,7 +289,8 @@ fn two_burn_matches_the_cartesian_stm_factorisation() {
     assert!((tb.plan.burns[0].dv - dv1).norm() < 1e-9 * scale);
     assert!((tb.plan.burns[1].dv - dv2).norm() < 1e-9 * scale);
     assert!(tb.plan.target_error() < 1e-9);
-    assert!(tb.condition.is_finite() && tb.condition < 1e6);
+    assert!(tb.condition.is_finite() && tb.condition < 1e3, "condition {}", tb.condition);
+    assert!(tb.plan.warnings.is_empty(), "{:?}", tb.plan.warnings);
     // Two burns are never cheaper than the optimal multi-burn plan on a grid containing them.
     let times = example_times(&cw, 40);
     let (pairs, best) = two_burn_scan(&cw, &c0, &c1, &times).unwrap();
@@ -409,4 +410,112 @@ fn the_working_set_method_finds_the_full_optimum() {
     assert!(ws.working_set < 1000 && full.working_set == 1000);
     assert!(ws.switching.iter().all(|&s| s <= 1.0 + 1e-8));
     assert!(ws.gap < 1e-6 && ws.plan.target_error() < 1e-7);
+}
+
+/// The B&S Keplerian example (Section IV.C): Table 1 chief and deputy, normalised spherical
+/// modes, target c* = (0, 0, 0, 0, 3.61, 0) km, 100 candidate times on
+/// [t0 + 1590.6 s, t0 + 12724.7 s].
+mod keplerian {
+    use super::*;
+    use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
+    use relmo::astro::kepler::Elements;
+    use relmo::astro::modes::kepler::SphericalModes;
+
+    fn setup() -> (Elements, Normalized<SphericalModes>, Vec6, Vec6, Vec<f64>) {
+        let chief = Elements::new(
+            8600.0,
+            0.2,
+            25f64.to_radians(),
+            0.0,
+            270.001f64.to_radians(),
+            90f64.to_radians(),
+        )
+        .unwrap();
+        let delta =
+            DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians())
+                .unwrap();
+        let modes = Normalized::new(SphericalModes::new(&chief, MU, 0.0).unwrap()).unwrap();
+        let x0 = deputy_lvlh_at_epoch(&TwoBody::new(MU), &chief, &delta).unwrap();
+        let c0 = modes.constants(&x0, 0.0).unwrap();
+        let target = Vec6::new(0.0, 0.0, 0.0, 0.0, 3.61, 0.0);
+        (chief, modes, c0, target, grid(1590.6, 12724.7, 100).unwrap())
+    }
+
+    #[test]
+    fn five_burns_for_2_7_mps() {
+        // Paper: 5 maneuvers, 2.7 m/s (one printed decimal: |J - 2.7| <= 0.05 m/s).
+        let (_, modes, c0, target, times) = setup();
+        let sol = plan_impulsive(&modes, &c0, &target, &ImpulsiveOptions::on(times)).unwrap();
+        let j = sol.plan.total_dv() * 1e3;
+        println!("{}", sol.plan);
+        println!(
+            "J primal {:.9e} dual {:.9e} gap {:.1e}; active {:?}",
+            sol.cost_primal,
+            sol.cost_dual,
+            sol.gap,
+            sol.active.iter().map(|&k| sol.times[k]).collect::<Vec<_>>()
+        );
+        assert_eq!(sol.plan.count(), 5);
+        assert!((j - 2.7).abs() <= 0.05, "total {j} m/s");
+        assert!(sol.gap < 1e-6 && sol.plan.target_error() < 1e-7);
+    }
+
+    #[test]
+    fn the_burns_in_two_body_dynamics_land_within_the_second_order_bound() {
+        // Nonlinear two-body truth (DOP853, 1e-13) of the deputy with the 5 burns vs the
+        // linear model x = Psi(t) c(t), one period past the last burn. The neglected terms are
+        // second order, ~ rho^2 / r, and grow at most linearly in phase over the ~2.6 orbits
+        // (along-track drift from the second-order energy error): bound (n tau) rho_max^2 / r_p.
+        // Halving c0 and c* must divide the residual by ~4.
+        let (chief, modes, c0, target, times) = setup();
+        let t_end = 12724.7 + chief.period(MU);
+        let model = LvlhNonlinear::new(
+            TwoBody::new(MU),
+            chief.to_state(MU),
+            0.0,
+            t_end,
+            Options::with_tol(1e-13, 1e-13),
+        )
+        .unwrap();
+        let samples = grid(0.0, t_end, 600).unwrap();
+        let run = |k: f64| {
+            let sol = plan_impulsive(
+                &modes,
+                &(c0 * k),
+                &(target * k),
+                &ImpulsiveOptions::on(times.clone()),
+            )
+            .unwrap();
+            let a = sol.plan.apply(&modes, &model, 0.0, t_end, &samples).unwrap();
+            let rho = a.linear.iter().map(|s| s.x.fixed_rows::<3>(0).norm()).fold(0.0, f64::max);
+            (a.residual.fixed_rows::<3>(0).norm(), a.max_position_error, rho)
+        };
+        let (e1, emax, rho) = run(1.0);
+        let (e2, _, _) = run(0.5);
+        let rp = chief.a * (1.0 - chief.e);
+        let bound = chief.mean_motion(MU) * t_end * rho * rho / rp;
+        println!("final position residual {e1:.4e} km (max {emax:.4e}), rho_max {rho:.3} km, bound {bound:.4e}; half {e2:.4e}");
+        assert!(emax < bound, "{emax} vs {bound}");
+        assert!((3.5..4.5).contains(&(e1 / e2)), "ratio {}", e1 / e2);
+    }
+
+    #[test]
+    fn the_end_point_two_burn_transfer_is_near_singular() {
+        // REPRO.md: the printed 7.0 m/s is not reproducible; end-point burns sit near a
+        // singular geometry (warning), and the best grid pair is far cheaper.
+        let (_, modes, c0, target, times) = setup();
+        let tb = two_burn(&modes, &c0, &target, 1590.6, 12724.7).unwrap();
+        println!(
+            "end points: {:.4} m/s, condition {:.3e}, sensitivity {:?}; warnings {:?}",
+            tb.plan.total_dv() * 1e3,
+            tb.condition,
+            tb.sensitivity,
+            tb.plan.warnings
+        );
+        assert!(!tb.plan.warnings.is_empty());
+        let (_, best) = two_burn_scan(&modes, &c0, &target, &times).unwrap();
+        let best = best.unwrap();
+        assert!(best.total_dv < tb.plan.total_dv());
+        assert!(tb.plan.target_error() < 1e-9);
+    }
 }

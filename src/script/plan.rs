@@ -39,6 +39,8 @@ pub struct PlanScript {
     pub certificate: Option<Rc<ImpulsiveSolution>>,
     /// Condition number of a two-burn solve.
     pub condition: Option<f64>,
+    /// d(total)/dt1, d(total)/dt2 of a two-burn solve.
+    pub sensitivity: Option<[f64; 2]>,
 }
 
 impl fmt::Display for PlanScript {
@@ -62,6 +64,9 @@ impl fmt::Display for PlanScript {
         }
         if let Some(k) = self.condition {
             write!(f, "\n  condition number of [B_c(t1) B_c(t2)]: {k:.3e}")?;
+        }
+        if let Some([d1, d2]) = self.sensitivity {
+            write!(f, "; d(total)/dt1 = {d1:.3e}, d(total)/dt2 = {d2:.3e}")?;
         }
         Ok(())
     }
@@ -281,7 +286,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             let c0 = six(&c0, "plan_impulsive: c0")?;
             let c1 = six(&c1, "plan_impulsive: c_target")?;
             let sol = plan_impulsive(m.inner.as_ref(), &c0, &c1, &opts).script()?;
-            Ok(PlanScript { plan: sol.plan.clone(), modes: m.clone(), certificate: Some(Rc::new(sol)), condition: None })
+            Ok(PlanScript { plan: sol.plan.clone(), modes: m.clone(), certificate: Some(Rc::new(sol)), condition: None, sensitivity: None })
         });
     reg!(engine, "two_burn", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "t1: float", "t2: float", "ManeuverPlan"],
         "Two burns at t1 < t2 from c0 to c_target ([B_c(t1) B_c(t2)] dv = dc*); `condition` and a warning near singular geometry.",
@@ -289,7 +294,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             let c0 = six(&c0, "two_burn: c0")?;
             let c1 = six(&c1, "two_burn: c_target")?;
             let tb = two_burn(m.inner.as_ref(), &c0, &c1, number(&t1, "two_burn: t1")?, number(&t2, "two_burn: t2")?).script()?;
-            Ok(PlanScript { plan: tb.plan, modes: m.clone(), certificate: None, condition: Some(tb.condition) })
+            Ok(PlanScript { plan: tb.plan, modes: m.clone(), certificate: None, condition: Some(tb.condition), sensitivity: Some(tb.sensitivity) })
         });
     reg!(engine, "two_burn_scan", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "options: Map", "map"],
         "Two-burn cost of every pair of times of `#{ from, to, points }` or `#{ times }`: #{ best: #{ t1, t2, total_dv, condition }, t1, t2, total_dv, condition } (arrays over the pairs; NaN where singular).",
@@ -406,6 +411,14 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "float",
         "Condition number of a two-burn solve (NaN for other plans).",
         |p: &mut PlanScript| { Ok(p.condition.unwrap_or(f64::NAN)) }
+    );
+    getter!(
+        engine,
+        "ManeuverPlan",
+        "sensitivity",
+        "array",
+        "Two-burn plans: [d(total)/dt1, d(total)/dt2] (empty for other plans).",
+        |p: &mut PlanScript| { Ok(p.sensitivity.map_or_else(Array::new, floats)) }
     );
     let cert = |p: &PlanScript, what: &str| -> RhaiResult<Rc<ImpulsiveSolution>> {
         p.certificate.clone().ok_or_else(|| {

@@ -34,8 +34,9 @@
 //! cost that grows with the number of candidates only through the evaluation of B_c.
 //! `working_set = false` solves the full problem with one cone per candidate in one go.
 //!
-//! **Polishing.** The interior-point solution has tiny non-zero dv at inactive times; those
-//! below `1e-7 J` are dropped and the remaining burns are corrected by the minimum-norm
+//! **Polishing.** The interior-point solution has tiny non-zero dv at inactive times (and
+//! an active time next to a burn split across two grid points can carry a negligible share);
+//! burns below `min_dv_fraction J` (default 1e-5 J) are dropped and the remaining burns are corrected by the minimum-norm
 //! change that makes sum B_c dv = dc* hold to round-off (the correction is of the order of the
 //! solver tolerance, ~1e-9 J).
 //!
@@ -74,11 +75,13 @@ pub struct ImpulsiveOptions {
     pub active_tol: f64,
     /// Solve on a growing working set of candidates (exact; see the module doc).
     pub working_set: bool,
+    /// Burns smaller than this fraction of J are dropped before polishing (default 1e-5).
+    pub min_dv_fraction: f64,
 }
 
 impl ImpulsiveOptions {
     /// Defaults on the given candidate times: no cap, no merge, merge angle 5 deg,
-    /// merge tolerance 1e-3, active tolerance 1e-4, working set on.
+    /// merge tolerance 1e-3, active tolerance 1e-4, working set on, burns below 1e-5 J dropped.
     pub fn on(times: Vec<f64>) -> Self {
         ImpulsiveOptions {
             times,
@@ -88,6 +91,7 @@ impl ImpulsiveOptions {
             merge_tol: 1e-3,
             active_tol: 1e-4,
             working_set: true,
+            min_dv_fraction: 1e-5,
         }
     }
 }
@@ -171,6 +175,12 @@ pub fn plan_impulsive<F: FundamentalSolutions + ?Sized>(
             return Err(Error::invalid("max_dv", format!("{cap} must be positive")));
         }
     }
+    if !(0.0..1e-2).contains(&opts.min_dv_fraction) {
+        return Err(Error::invalid(
+            "min_dv_fraction",
+            format!("{} must be in [0, 0.01)", opts.min_dv_fraction),
+        ));
+    }
     if !(opts.active_tol > 0.0 && opts.active_tol < 1.0) {
         return Err(Error::invalid("active_tol", format!("{} must be in (0, 1)", opts.active_tol)));
     }
@@ -236,7 +246,8 @@ pub fn plan_impulsive<F: FundamentalSolutions + ?Sized>(
         .map(|(v, b)| v.angle(&(b.transpose() * eta)))
         .fold(0.0, f64::max);
 
-    let grid_burns = polish(&times, &bs, &socp.dv, &dc, cost_primal, &mut warnings);
+    let grid_burns =
+        polish(&times, &bs, &socp.dv, &dc, opts.min_dv_fraction * cost_primal, &mut warnings);
     let mut grid_plan = ManeuverPlan::new(*c0, *c_target, grid_burns, frame);
     grid_plan.warnings = warnings.clone();
     let mut plan = grid_plan.clone();
@@ -538,10 +549,10 @@ fn polish(
     bs: &[Mat63],
     dv: &[Vec3],
     dc: &Vec6,
-    cost: f64,
+    threshold: f64,
     warnings: &mut Vec<String>,
 ) -> Vec<Burn> {
-    let keep: Vec<usize> = (0..dv.len()).filter(|&j| dv[j].norm() > 1e-7 * cost).collect();
+    let keep: Vec<usize> = (0..dv.len()).filter(|&j| dv[j].norm() > threshold).collect();
     let mut dvs: Vec<Vec3> = keep.iter().map(|&j| dv[j]).collect();
     let reached: Vec6 = keep.iter().zip(&dvs).map(|(&j, v)| bs[j] * v).sum();
     let res = dc - reached;
@@ -610,7 +621,8 @@ fn merge<F: FundamentalSolutions + ?Sized>(
     if let Some(w) = status_warning(merged.status) {
         warnings.push(w);
     }
-    let burns = polish(&new_times, &bs, &merged.dv, &dc, cost, &mut warnings);
+    let burns =
+        polish(&new_times, &bs, &merged.dv, &dc, opts.min_dv_fraction * cost, &mut warnings);
     warnings.push(format!(
         "merged {} grid burns split across neighbouring times into {}: total {:.6e} (grid {:.6e})",
         grid.burns.len(),

@@ -5,8 +5,12 @@
 //!
 //! The system is singular when the two burns cannot reach every direction of c, e.g. when
 //! t2 - t1 approaches a multiple of the period in which the position sub-block of the STM
-//! loses rank. Its condition number is reported; above [`ILL_CONDITIONED`] the result carries
-//! a warning (the cost then depends violently on the times), above 1e14 it is an error.
+//! loses rank. Its condition number kappa (rows equilibrated) is reported, and the
+//! sensitivity of the total to the burn times, d(|dv1| + |dv2|)/dt (central differences,
+//! step 1e-5 T). A timing error dt perturbs B_c by ~ n dt relative (n = 2 pi / T), so the
+//! solution moves by ~ kappa n dt: above kappa = [`ILL_CONDITIONED`] (1e3: a 1e-3 error of
+//! phase changes the answer by O(1)), or when one degree of phase changes the total by more
+//! than 10 %, the result carries a warning. Above kappa = 1e14 it is an error.
 
 use super::plan::{Burn, ManeuverPlan};
 use super::{control_matrix, Mat63};
@@ -14,7 +18,7 @@ use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Mat6, Result, Vec3, Vec6};
 
 /// Condition number above which a two-burn solve is flagged as near-singular.
-pub const ILL_CONDITIONED: f64 = 1e6;
+pub const ILL_CONDITIONED: f64 = 1e3;
 
 /// A two-burn transfer.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,6 +27,18 @@ pub struct TwoBurn {
     pub plan: ManeuverPlan,
     /// 2-norm condition number of [B_c(t1) B_c(t2)] (after row equilibration).
     pub condition: f64,
+    /// d(total)/dt1 and d(total)/dt2 (velocity per time unit; NaN if a neighbour is singular).
+    pub sensitivity: [f64; 2],
+}
+
+fn total_at<F: FundamentalSolutions + ?Sized>(modes: &F, dc: &Vec6, t1: f64, t2: f64) -> f64 {
+    match (control_matrix(modes, t1), control_matrix(modes, t2)) {
+        (Ok(b1), Ok(b2)) => system(&b1, &b2)
+            .lu()
+            .solve(dc)
+            .map_or(f64::NAN, |x| x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm()),
+        _ => f64::NAN,
+    }
 }
 
 fn system(b1: &Mat63, b2: &Mat63) -> Mat6 {
@@ -80,13 +96,20 @@ pub fn two_burn<F: FundamentalSolutions + ?Sized>(
     let dv2 = Vec3::new(x[3], x[4], x[5]);
     let burns = vec![Burn { t: t1, dv: dv1, dc: b1 * dv1 }, Burn { t: t2, dv: dv2, dc: b2 * dv2 }];
     let mut plan = ManeuverPlan::new(*c0, *c_target, burns, modes.frame());
-    if cond > ILL_CONDITIONED {
+    let h = 1e-5 * modes.period();
+    let d1 = (total_at(modes, &dc, t1 + h, t2) - total_at(modes, &dc, t1 - h, t2)) / (2.0 * h);
+    let d2 = (total_at(modes, &dc, t1, t2 + h) - total_at(modes, &dc, t1, t2 - h)) / (2.0 * h);
+    let total = plan.total_dv();
+    let per_degree = d1.abs().max(d2.abs()) * modes.period() / 360.0 / total;
+    if cond > ILL_CONDITIONED || per_degree > 0.1 {
         plan.warnings.push(format!(
-            "near-singular two-burn geometry: condition number {cond:.3e} at t1 = {t1}, \
-             t2 = {t2}; the cost is very sensitive to the burn times"
+            "near-singular two-burn geometry at t1 = {t1}, t2 = {t2}: condition number \
+             {cond:.3e}, d(total)/dt = ({d1:.3e}, {d2:.3e}) per time unit, i.e. {:.0} % of the \
+             total per degree of orbital phase; the cost is very sensitive to the burn times",
+            100.0 * per_degree
         ));
     }
-    Ok(TwoBurn { plan, condition: cond })
+    Ok(TwoBurn { plan, condition: cond, sensitivity: [d1, d2] })
 }
 
 /// One pair of a scan.
