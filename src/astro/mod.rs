@@ -9,15 +9,19 @@
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
 //! | [`elements`] | relative element sets (orbit-element differences) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
+//! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
+//! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
 
 pub mod constants;
 pub mod dynamics;
 pub mod elements;
 pub mod error;
+pub mod floquet;
 pub mod frames;
 pub mod integrate;
 pub mod kepler;
 pub mod modes;
+pub mod periodic;
 
 pub use error::{Error, Result};
 

@@ -255,6 +255,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::cr3bp::register(engine);
     super::kepler::register(engine);
     super::modes::register(engine);
+    super::periodic::register(engine);
     register_checks(engine, session);
 }
 

@@ -12,6 +12,8 @@
 //! parameters are written once against this trait. [`Normalized`] scales each mode so its
 //! largest position norm over exactly one chief period from the epoch is 1 (B&S Eq. 26).
 
+pub mod floquet;
+
 use crate::astro::{Error, Mat6, Result, Vec6};
 
 /// What a mode does over time.

@@ -1,0 +1,724 @@
+//! Families of symmetric periodic orbits: L1/L2 halo (north and south, through the NRHO
+//! range), planar Lyapunov and DRO, built by pseudo-arclength continuation from a third-order
+//! Richardson guess (halo), the libration-point linearisation (Lyapunov) or a small retrograde
+//! circular orbit about P2 (DRO). A [`Family`] holds its members with period, Jacobi constant,
+//! stability indices, center frequencies, perilune radius and amplitude, and picks a member by
+//! any of these ([`Selector`]) with interpolation and re-correction.
+
+use super::continuation::{pseudo_arclength, ContinuationOptions, Stop};
+use super::corrector::{correct, Constraint, Correction, CorrectorOptions, Unknowns};
+use super::{EpochRule, OrbitKind, PeriodicOrbit};
+use crate::astro::constants::{DAY, MOON};
+use crate::astro::dynamics::cr3bp::{Cr3bp, Cr3bpModel};
+use crate::astro::floquet;
+use crate::astro::integrate::StmTrajectory;
+use crate::astro::{Error, Result, Vec6};
+use nalgebra::Complex;
+
+/// Northern (z > 0 at apolune) or southern halo branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Branch {
+    /// z > 0 at the apolune crossing.
+    North,
+    /// The mirror image z -> -z.
+    South,
+}
+
+/// One member of a family.
+#[derive(Debug, Clone)]
+pub struct FamilyMember {
+    /// The corrector's unknowns (x0, z0, ydot0, T/2) at the continuation's crossing.
+    pub u: Unknowns,
+    /// Epoch state by the family's [`EpochRule`].
+    pub state0: Vec6,
+    /// Period, TU.
+    pub period: f64,
+    /// Jacobi constant.
+    pub jacobi: f64,
+    /// Stability indices nu = (lambda + 1/lambda) / 2 (see [`floquet::stability_indices`]).
+    pub stability: [Complex<f64>; 2],
+    /// Center frequencies arg(lambda) / T of the non-trivial unit-circle multipliers,
+    /// decreasing (rad/TU).
+    pub frequencies: Vec<f64>,
+    /// Smallest distance to P2 (LU).
+    pub perilune_radius: f64,
+    /// Amplitude (LU): max |z| for halos, max |y| for planar orbits.
+    pub amplitude: f64,
+}
+
+impl FamilyMember {
+    /// Whether every non-trivial multiplier is on the unit circle (|nu| <= 1, real).
+    pub fn is_stable(&self) -> bool {
+        self.stability.iter().all(|n| n.im.abs() < 1e-12 && n.re.abs() <= 1.0)
+    }
+}
+
+/// What a member is picked by.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Selector {
+    /// Period, TU.
+    Period(f64),
+    /// Jacobi constant.
+    Jacobi(f64),
+    /// Amplitude, LU (see [`FamilyMember::amplitude`]).
+    Amplitude(f64),
+    /// The `index`-th (0-based, decreasing order) center frequency, rad/TU.
+    Frequency {
+        /// Target frequency.
+        value: f64,
+        /// Which center frequency.
+        index: usize,
+    },
+}
+
+impl Selector {
+    fn name(&self) -> &'static str {
+        match self {
+            Selector::Period(_) => "period",
+            Selector::Jacobi(_) => "Jacobi constant",
+            Selector::Amplitude(_) => "amplitude",
+            Selector::Frequency { .. } => "center frequency",
+        }
+    }
+    fn target(&self) -> f64 {
+        match *self {
+            Selector::Period(v) | Selector::Jacobi(v) | Selector::Amplitude(v) => v,
+            Selector::Frequency { value, .. } => value,
+        }
+    }
+    fn value(&self, m: &FamilyMember) -> Option<f64> {
+        match *self {
+            Selector::Period(_) => Some(m.period),
+            Selector::Jacobi(_) => Some(m.jacobi),
+            Selector::Amplitude(_) => Some(m.amplitude),
+            Selector::Frequency { index, .. } => m.frequencies.get(index).copied(),
+        }
+    }
+}
+
+/// Family settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FamilyOptions {
+    /// Continuation settings (members per sweep, steps, corrector).
+    pub continuation: ContinuationOptions,
+    /// The family stops where the perilune radius falls below this (km); default 1800 km
+    /// (the lunar surface, 1737.4 km, plus a margin).
+    pub min_perilune_km: f64,
+}
+
+impl Default for FamilyOptions {
+    fn default() -> Self {
+        FamilyOptions {
+            continuation: ContinuationOptions {
+                max_members: 400,
+                ds: 2e-3,
+                ds_max: 1.2e-2,
+                ..ContinuationOptions::default()
+            },
+            min_perilune_km: MOON.radius + 62.6,
+        }
+    }
+}
+
+/// A family of symmetric periodic orbits, members in continuation order.
+#[derive(Debug, Clone)]
+pub struct Family {
+    /// The system.
+    pub model: Cr3bpModel,
+    /// Kind of orbits.
+    pub kind: OrbitKind,
+    /// Libration point (1 or 2; 0 for DROs).
+    pub l: usize,
+    /// Halo branch (North for planar families).
+    pub branch: Branch,
+    /// The members.
+    pub members: Vec<FamilyMember>,
+    /// Corrector settings used (also for selections).
+    pub corrector: CorrectorOptions,
+}
+
+/// The largest value of `f(state)` over a dense trajectory: sampled at every step boundary
+/// and 3 interior points per step, then refined by golden-section search.
+pub fn extremum(tr: &StmTrajectory, f: impl Fn(&Vec6) -> f64) -> Result<f64> {
+    let times = tr.solution.step_times();
+    let mut samples: Vec<(f64, f64)> = Vec::with_capacity(4 * times.len());
+    for w in times.windows(2) {
+        for k in 0..4 {
+            let t = w[0] + (w[1] - w[0]) * k as f64 / 4.0;
+            samples.push((t, f(&tr.state_at(t)?)));
+        }
+    }
+    if let Some(&t) = times.last() {
+        samples.push((t, f(&tr.state_at(t)?)));
+    }
+    let Some(best) = (0..samples.len()).max_by(|&i, &j| samples[i].1.total_cmp(&samples[j].1))
+    else {
+        return Ok(f(&tr.state_at(tr.solution.t0())?));
+    };
+    let lo = samples[best.saturating_sub(1)].0;
+    let hi = samples[(best + 1).min(samples.len() - 1)].0;
+    let (mut a, mut b) = (lo.min(hi), lo.max(hi));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(&tr.state_at(c)?), f(&tr.state_at(d)?));
+    for _ in 0..60 {
+        if (b - a).abs() < 1e-12 {
+            break;
+        }
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(&tr.state_at(c)?);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(&tr.state_at(d)?);
+        }
+    }
+    Ok(samples[best].1.max(fc).max(fd))
+}
+
+/// Center frequencies arg(lambda) / T (decreasing) of a monodromy: the unit-circle multipliers
+/// with Im > 0 other than the trivial pair (the two closest to 1).
+pub fn center_frequencies(m: &nalgebra::Matrix6<f64>, period: f64) -> Result<Vec<f64>> {
+    let ev = floquet::eigenvalues(m)?;
+    let mut idx: Vec<usize> = (0..6).collect();
+    idx.sort_by(|&i, &j| (ev[i] - 1.0).norm().total_cmp(&(ev[j] - 1.0).norm()));
+    let mut w: Vec<f64> = idx[2..]
+        .iter()
+        .map(|&i| ev[i])
+        .filter(|z| (z.norm() - 1.0).abs() < 1e-6 && z.im > 1e-9)
+        .map(|z| z.arg() / period)
+        .collect();
+    w.sort_by(|a, b| b.total_cmp(a));
+    Ok(w)
+}
+
+fn member_of(model: &Cr3bpModel, kind: OrbitKind, c: &Correction) -> Result<FamilyMember> {
+    let m = c.monodromy_by_symmetry()?;
+    let period = c.period();
+    let p2 = model.dynamics.primary2();
+    let rp = -extremum(&c.half, |x| -(x.fixed_rows::<3>(0) - p2).norm())?;
+    let amplitude = if c.planar {
+        extremum(&c.half, |x| x[1].abs())?
+    } else {
+        extremum(&c.half, |x| x[2].abs())?
+    };
+    let (a, b) = (c.state0(), c.half_state());
+    let dist = |x: &Vec6| (x.fixed_rows::<3>(0) - p2).norm();
+    let state0 = match epoch_rule(kind) {
+        EpochRule::FarFromP2 if dist(&b) > dist(&a) => b,
+        EpochRule::NearSideOfP2 if a[0] > p2.x && b[0] < p2.x => b,
+        _ => a,
+    };
+    Ok(FamilyMember {
+        u: c.u,
+        state0,
+        period,
+        jacobi: model.dynamics.jacobi(&a),
+        stability: floquet::stability_indices(&m),
+        frequencies: center_frequencies(&m, period)?,
+        perilune_radius: rp,
+        amplitude,
+    })
+}
+
+/// The epoch rule of a kind of orbit (REPRO.md).
+pub fn epoch_rule(kind: OrbitKind) -> EpochRule {
+    match kind {
+        OrbitKind::Halo | OrbitKind::Lyapunov => EpochRule::FarFromP2,
+        OrbitKind::Dro => EpochRule::NearSideOfP2,
+        OrbitKind::Custom => EpochRule::AsGiven,
+    }
+}
+
+/// Distance gamma of collinear point L`l` (1 or 2) from P2.
+fn gamma(model: &Cr3bp, l: usize) -> Result<f64> {
+    let x = model.collinear_point(l)?.x;
+    Ok((x - (1.0 - model.mu)).abs())
+}
+
+/// Richardson's (1980) third-order halo about L1 or L2 at tau1 = 0 (the z-extreme crossing):
+/// the state (x, 0, z, 0, ydot, 0) and the period (TU) for the out-of-plane amplitude `az`
+/// (LU). Richardson's frame is centred at the libration point, unit gamma, axes parallel to
+/// the rotating frame's; class I (`north`) has z > 0 here. Coefficients as in Richardson,
+/// "Analytic construction of periodic orbits about the collinear points", Celestial Mechanics
+/// 22 (1980), with c_n of Eq. (8) there.
+pub fn richardson_halo(model: &Cr3bp, l: usize, az: f64, north: bool) -> Result<(Vec6, f64)> {
+    let mu = model.mu;
+    let g = gamma(model, l)?;
+    let cn = |n: i32| -> f64 {
+        let sgn = if n % 2 == 0 { 1.0 } else { -1.0 };
+        match l {
+            1 => (mu + sgn * (1.0 - mu) * g.powi(n + 1) / (1.0 - g).powi(n + 1)) / g.powi(3),
+            _ => (sgn * mu + sgn * (1.0 - mu) * g.powi(n + 1) / (1.0 + g).powi(n + 1)) / g.powi(3),
+        }
+    };
+    let (c2, c3, c4) = (cn(2), cn(3), cn(4));
+    let lam = (0.5 * (2.0 - c2 + (9.0 * c2 * c2 - 8.0 * c2).sqrt())).sqrt();
+    let k = (lam * lam + 1.0 + 2.0 * c2) / (2.0 * lam);
+    let delta = lam * lam - c2;
+    let d1 = 3.0 * lam * lam / k * (k * (6.0 * lam * lam - 1.0) - 2.0 * lam);
+    let d2 = 8.0 * lam * lam / k * (k * (11.0 * lam * lam - 1.0) - 2.0 * lam);
+    let a21 = 3.0 * c3 * (k * k - 2.0) / (4.0 * (1.0 + 2.0 * c2));
+    let a22 = 3.0 * c3 / (4.0 * (1.0 + 2.0 * c2));
+    let a23 =
+        -3.0 * c3 * lam / (4.0 * k * d1) * (3.0 * k.powi(3) * lam - 6.0 * k * (k - lam) + 4.0);
+    let a24 = -3.0 * c3 * lam / (4.0 * k * d1) * (2.0 + 3.0 * k * lam);
+    let b21 = -3.0 * c3 * lam / (2.0 * d1) * (3.0 * k * lam - 4.0);
+    let b22 = 3.0 * c3 * lam / d1;
+    let d21 = -c3 / (2.0 * lam * lam);
+    let w9 = 9.0 * lam * lam;
+    let a31 = -9.0 * lam / (4.0 * d2) * (4.0 * c3 * (k * a23 - b21) + k * c4 * (4.0 + k * k))
+        + (w9 + 1.0 - c2) / (2.0 * d2)
+            * (3.0 * c3 * (2.0 * a23 - k * b21) + c4 * (2.0 + 3.0 * k * k));
+    let a32 = -9.0 * lam / (4.0 * d2) * (4.0 * c3 * (k * a24 - b22) + k * c4)
+        - 3.0 / (2.0 * d2) * (w9 + 1.0 - c2) * (c3 * (k * b22 + d21 - 2.0 * a24) - c4);
+    let b31 = 3.0 / (8.0 * d2)
+        * (8.0 * lam * (3.0 * c3 * (k * b21 - 2.0 * a23) - c4 * (2.0 + 3.0 * k * k))
+            + (w9 + 1.0 + 2.0 * c2) * (4.0 * c3 * (k * a23 - b21) + k * c4 * (4.0 + k * k)));
+    let b32 = 1.0 / d2
+        * (9.0 * lam * (c3 * (k * b22 + d21 - 2.0 * a24) - c4)
+            + 3.0 / 8.0 * (w9 + 1.0 + 2.0 * c2) * (4.0 * c3 * (k * a24 - b22) + k * c4));
+    let d31 = 3.0 / (64.0 * lam * lam) * (4.0 * c3 * a24 + c4);
+    let d32 = 3.0 / (64.0 * lam * lam) * (4.0 * c3 * (a23 - d21) + c4 * (4.0 + k * k));
+    let den = 2.0 * lam * (lam * (1.0 + k * k) - 2.0 * k);
+    let s1 = (1.5 * c3 * (2.0 * a21 * (k * k - 2.0) - a23 * (k * k + 2.0) - 2.0 * k * b21)
+        - 0.375 * c4 * (3.0 * k.powi(4) - 8.0 * k * k + 8.0))
+        / den;
+    let s2 =
+        (1.5 * c3 * (2.0 * a22 * (k * k - 2.0) + a24 * (k * k + 2.0) + 2.0 * k * b22 + 5.0 * d21)
+            + 0.375 * c4 * (12.0 - k * k))
+            / den;
+    let l1 = -1.5 * c3 * (2.0 * a21 + a23 + 5.0 * d21) - 0.375 * c4 * (12.0 - k * k)
+        + 2.0 * lam * lam * s1;
+    let l2 = 1.5 * c3 * (a24 - 2.0 * a22) + 1.125 * c4 + 2.0 * lam * lam * s2;
+    let azn = az / g;
+    let ax2 = -(l2 * azn * azn + delta) / l1;
+    if ax2.is_nan() || ax2 <= 0.0 {
+        return Err(Error::invalid("Richardson halo", format!("no halo with Az = {az} LU")));
+    }
+    let axn = ax2.sqrt();
+    let nu = 1.0 + s1 * ax2 + s2 * azn * azn;
+    let dm = if north { 1.0 } else { -1.0 };
+    // tau1 = 0: sin terms vanish.
+    let x = a21 * ax2 + a22 * azn * azn - axn
+        + (a23 * ax2 - a24 * azn * azn)
+        + (a31 * ax2 * axn - a32 * axn * azn * azn);
+    let z =
+        dm * azn + dm * d21 * axn * azn * (1.0 - 3.0) + dm * (d32 * azn * ax2 - d31 * azn.powi(3));
+    let ydot = lam
+        * nu
+        * (k * axn
+            + 2.0 * (b21 * ax2 - b22 * azn * azn)
+            + 3.0 * (b31 * ax2 * axn - b32 * axn * azn * azn));
+    let xl = model.collinear_point(l)?.x;
+    let state = Vec6::new(xl + g * x, 0.0, g * z, 0.0, g * ydot, 0.0);
+    Ok((state, 2.0 * std::f64::consts::PI / (lam * nu)))
+}
+
+/// Linearised planar Lyapunov orbit about L`l` with x-amplitude `ax` (LU): the state at the
+/// crossing nearer P2 and the period 2 pi / lambda.
+fn linear_lyapunov(model: &Cr3bp, l: usize, ax: f64) -> Result<(Vec6, f64)> {
+    let g = gamma(model, l)?;
+    let mu = model.mu;
+    let c2 = match l {
+        1 => (mu + (1.0 - mu) * g.powi(3) / (1.0 - g).powi(3)) / g.powi(3),
+        _ => (mu + (1.0 - mu) * g.powi(3) / (1.0 + g).powi(3)) / g.powi(3),
+    };
+    let lam = (0.5 * (2.0 - c2 + (9.0 * c2 * c2 - 8.0 * c2).sqrt())).sqrt();
+    let k = (lam * lam + 1.0 + 2.0 * c2) / (2.0 * lam);
+    let xl = model.collinear_point(l)?.x;
+    let sgn = if l == 1 { 1.0 } else { -1.0 };
+    Ok((
+        Vec6::new(xl + sgn * ax, 0.0, 0.0, 0.0, -sgn * k * ax * lam, 0.0),
+        2.0 * std::f64::consts::PI / lam,
+    ))
+}
+
+impl Family {
+    /// The halo family about L`l` (1 or 2): a third-order Richardson guess at Az = 0.01 gamma,
+    /// corrected with z0 fixed, then pseudo-arclength continuation back to the bifurcation
+    /// with the planar Lyapunov family (z0 -> 0) and forward through the NRHO range until the
+    /// perilune radius falls below `min_perilune_km`. The southern branch is the mirror image.
+    pub fn halo(
+        model: Cr3bpModel,
+        l: usize,
+        branch: Branch,
+        opts: &FamilyOptions,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Family> {
+        check_l(l)?;
+        let cr = model.dynamics;
+        let g = gamma(&cr, l)?;
+        let az = 0.03 * g;
+        let (x0, period) = richardson_halo(&cr, l, az, true)?;
+        let u0 = Unknowns::new(x0[0], x0[2], x0[4], 0.5 * period);
+        let co = &opts.continuation.corrector;
+        let start = correct(&cr, u0, false, &Constraint::Z0(x0[2]), co)?;
+        let rp_min = opts.min_perilune_km / model.lu();
+        let p2 = cr.primary2();
+        let total = opts.continuation.max_members;
+        let mut back_opts = opts.continuation;
+        back_opts.max_members = total / 4;
+        let (back, _) = pseudo_arclength(
+            &cr,
+            &start,
+            &Unknowns::new(0.0, -1.0, 0.0, 0.0),
+            &back_opts,
+            |c| c.u[1] > 0.0,
+            |n| progress(n, total),
+        )?;
+        let nb = back.len();
+        let (fwd, stop) = pseudo_arclength(
+            &cr,
+            &start,
+            &Unknowns::new(0.0, 1.0, 0.0, 0.0),
+            &opts.continuation,
+            |c| {
+                let st = c.state0();
+                let hx = c.half_state();
+                let d =
+                    (st.fixed_rows::<3>(0) - p2).norm().min((hx.fixed_rows::<3>(0) - p2).norm());
+                d > rp_min && c.u[1] > 0.0
+            },
+            |n| progress(nb + n, total),
+        )?;
+        let _ = stop;
+        let mut corr: Vec<&Correction> = back.iter().rev().collect();
+        corr.push(&start);
+        corr.extend(fwd.iter());
+        let mut members = Vec::with_capacity(corr.len());
+        for c in corr {
+            let m = member_of(&model, OrbitKind::Halo, c)?;
+            if m.perilune_radius < rp_min {
+                break;
+            }
+            members.push(m);
+        }
+        // Richardson's class I (z > 0 at tau1 = 0) has its apolune crossing at z < 0 for most
+        // of the family: name the branch by the sign of z at the epoch of most members.
+        let north = members.iter().filter(|m| m.state0[2] > 0.0).count() * 2 > members.len();
+        let fam = Family {
+            model,
+            kind: OrbitKind::Halo,
+            l,
+            branch: if north { Branch::North } else { Branch::South },
+            members,
+            corrector: *co,
+        };
+        Ok(if fam.branch == branch { fam } else { fam.mirrored() })
+    }
+
+    /// The planar Lyapunov family about L`l` from the linearisation (Ax = 0.005 gamma),
+    /// continued until the perilune radius falls below `min_perilune_km` or the members run out.
+    pub fn lyapunov(
+        model: Cr3bpModel,
+        l: usize,
+        opts: &FamilyOptions,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Family> {
+        check_l(l)?;
+        let cr = model.dynamics;
+        let g = gamma(&cr, l)?;
+        let (x0, period) = linear_lyapunov(&cr, l, 0.005 * g)?;
+        let u0 = Unknowns::new(x0[0], 0.0, x0[4], 0.5 * period);
+        let co = &opts.continuation.corrector;
+        let start = correct(&cr, u0, true, &Constraint::X0(x0[0]), co)?;
+        let sgn = if l == 1 { 1.0 } else { -1.0 };
+        // The amplitude grows as x0 moves away from the libration point (towards P2).
+        let dir = Unknowns::new(sgn, 0.0, 0.0, 0.0);
+        let rp_min = opts.min_perilune_km / model.lu();
+        let p2 = cr.primary2();
+        let total = opts.continuation.max_members;
+        let (fwd, _) = pseudo_arclength(
+            &cr,
+            &start,
+            &dir,
+            &opts.continuation,
+            |c| {
+                (c.state0().fixed_rows::<3>(0) - p2).norm() > rp_min
+                    && (c.half_state().fixed_rows::<3>(0) - p2).norm() > rp_min
+            },
+            |n| progress(n, total),
+        )?;
+        let mut members = vec![member_of(&model, OrbitKind::Lyapunov, &start)?];
+        for c in &fwd {
+            let m = member_of(&model, OrbitKind::Lyapunov, c)?;
+            if m.perilune_radius < rp_min {
+                break;
+            }
+            members.push(m);
+        }
+        Ok(Family {
+            model,
+            kind: OrbitKind::Lyapunov,
+            l,
+            branch: Branch::North,
+            members,
+            corrector: *co,
+        })
+    }
+
+    /// The DRO family from a small retrograde circular orbit about P2 (radius 0.02 LU, ydot
+    /// = sqrt(mu / d) + d at the crossing between L1 and P2), continued outward until the
+    /// crossing nearer the Earth passes x = 0.3 LU or the members run out.
+    pub fn dro(
+        model: Cr3bpModel,
+        opts: &FamilyOptions,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Family> {
+        let cr = model.dynamics;
+        let d = 0.02;
+        let x0 = 1.0 - cr.mu - d;
+        let ydot = (cr.mu / d).sqrt() + d;
+        let guess_state = Vec6::new(x0, 0.0, 0.0, 0.0, ydot, 0.0);
+        let th = super::corrector::half_period(
+            &cr,
+            &guess_state,
+            10.0,
+            &opts.continuation.corrector.integration,
+        )?;
+        let co = &opts.continuation.corrector;
+        let start = correct(&cr, Unknowns::new(x0, 0.0, ydot, th), true, &Constraint::X0(x0), co)?;
+        let total = opts.continuation.max_members;
+        let (fwd, _) = pseudo_arclength(
+            &cr,
+            &start,
+            &Unknowns::new(-1.0, 0.0, 0.0, 0.0),
+            &opts.continuation,
+            |c| c.u[0] > 0.3 && c.u[3] < 10.0,
+            |n| progress(n, total),
+        )?;
+        let mut members = vec![member_of(&model, OrbitKind::Dro, &start)?];
+        for c in &fwd {
+            members.push(member_of(&model, OrbitKind::Dro, c)?);
+        }
+        Ok(Family {
+            model,
+            kind: OrbitKind::Dro,
+            l: 0,
+            branch: Branch::North,
+            members,
+            corrector: *co,
+        })
+    }
+
+    /// The mirror image z -> -z (the other halo branch).
+    pub fn mirrored(&self) -> Family {
+        let mut f = self.clone();
+        for m in &mut f.members {
+            m.u[1] = -m.u[1];
+            m.state0[2] = -m.state0[2];
+            m.state0[5] = -m.state0[5];
+        }
+        f.branch = match self.branch {
+            Branch::North => Branch::South,
+            Branch::South => Branch::North,
+        };
+        f
+    }
+
+    /// Whether the members are planar.
+    pub fn planar(&self) -> bool {
+        self.kind != OrbitKind::Halo
+    }
+
+    /// (min, max) of the selector's quantity over the members that have it.
+    pub fn range(&self, sel: &Selector) -> Option<(f64, f64)> {
+        let vals: Vec<f64> = self.members.iter().filter_map(|m| sel.value(m)).collect();
+        if vals.is_empty() {
+            return None;
+        }
+        Some(
+            vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v))),
+        )
+    }
+
+    fn describe_range(&self, sel: &Selector) -> String {
+        let what = format!("{} {} family", self.kind.name(), self.label());
+        match self.range(sel) {
+            None => format!("no member of the {what} has a {}", sel.name()),
+            Some((a, b)) => match sel {
+                Selector::Period(_) => format!(
+                    "the {what} spans periods {a:.6} to {b:.6} TU ({:.4} to {:.4} d)",
+                    a * self.model.tu() / DAY,
+                    b * self.model.tu() / DAY
+                ),
+                Selector::Amplitude(_) => format!(
+                    "the {what} spans amplitudes {a:.6} to {b:.6} LU ({:.1} to {:.1} km)",
+                    a * self.model.lu(),
+                    b * self.model.lu()
+                ),
+                _ => format!("the {what} spans {} {a:.6} to {b:.6}", sel.name()),
+            },
+        }
+    }
+
+    /// "L2 north", "L1", "" (DRO).
+    pub fn label(&self) -> String {
+        match (self.kind, self.l) {
+            (OrbitKind::Dro, _) => String::new(),
+            (OrbitKind::Halo, l) => {
+                format!("L{l} {}", if self.branch == Branch::North { "north" } else { "south" })
+            }
+            (_, l) => format!("L{l}"),
+        }
+    }
+
+    /// Brackets (i, i + 1) of consecutive members between which the selector's quantity
+    /// crosses its target.
+    pub fn brackets(&self, sel: &Selector) -> Vec<usize> {
+        let target = sel.target();
+        let mut out = Vec::new();
+        for i in 0..self.members.len().saturating_sub(1) {
+            if let (Some(a), Some(b)) =
+                (sel.value(&self.members[i]), sel.value(&self.members[i + 1]))
+            {
+                if (a - target) * (b - target) <= 0.0 && a != b {
+                    out.push(i);
+                }
+            }
+        }
+        out
+    }
+
+    /// The member picked by `sel`, interpolated between the bracketing members and
+    /// re-corrected (period and Jacobi constant: with that constraint; amplitude and
+    /// frequency: regula falsi (Illinois) along the chord between the two members, each
+    /// point corrected on the hyperplane normal to the chord). Where several brackets exist,
+    /// `near` (a period, TU) picks the closest; otherwise the first in continuation order.
+    /// A target outside the family says what the family's range is.
+    pub fn select(&self, sel: &Selector, near: Option<f64>) -> Result<PeriodicOrbit> {
+        let br = self.brackets(sel);
+        if br.is_empty() {
+            return Err(Error::invalid(
+                "family member",
+                format!(
+                    "{} = {} is outside the family: {}",
+                    sel.name(),
+                    match sel {
+                        Selector::Period(t) =>
+                            format!("{t:.6} TU ({:.4} d)", t * self.model.tu() / DAY),
+                        Selector::Amplitude(a) =>
+                            format!("{a:.6} LU ({:.1} km)", a * self.model.lu()),
+                        _ => format!("{}", sel.target()),
+                    },
+                    self.describe_range(sel)
+                ),
+            ));
+        }
+        let i = match near {
+            Some(t) => *br
+                .iter()
+                .min_by(|&&a, &&b| {
+                    (self.members[a].period - t)
+                        .abs()
+                        .total_cmp(&(self.members[b].period - t).abs())
+                })
+                .unwrap_or(&br[0]),
+            None => br[0],
+        };
+        let (ma, mb) = (&self.members[i], &self.members[i + 1]);
+        let cr = self.model.dynamics;
+        let planar = self.planar();
+        let target = sel.target();
+        let (va, vb) = (sel.value(ma).unwrap_or(f64::NAN), sel.value(mb).unwrap_or(f64::NAN));
+        let chord = mb.u - ma.u;
+        let at = |s: f64| ma.u + chord * s;
+        let s_lin = if vb != va { (target - va) / (vb - va) } else { 0.5 };
+        let c = match sel {
+            Selector::Period(t) => {
+                correct(&cr, at(s_lin), planar, &Constraint::Period(*t), &self.corrector)?
+            }
+            Selector::Jacobi(cj) => {
+                correct(&cr, at(s_lin), planar, &Constraint::Jacobi(*cj), &self.corrector)?
+            }
+            _ => {
+                let eval = |s: f64| -> Result<(f64, Correction)> {
+                    let c = correct(
+                        &cr,
+                        at(s),
+                        planar,
+                        &Constraint::Hyperplane { point: at(s), normal: chord },
+                        &self.corrector,
+                    )?;
+                    let m = member_of(&self.model, self.kind, &c)?;
+                    let v = sel.value(&m).ok_or_else(|| {
+                        Error::invalid(
+                            "family member",
+                            format!("lost the {} between members", sel.name()),
+                        )
+                    })?;
+                    Ok((v - target, c))
+                };
+                let (mut a, mut fa) = (0.0, va - target);
+                let (mut b, mut fb) = (1.0, vb - target);
+                let mut side = 0;
+                let mut best: Option<(f64, Correction)> = None;
+                for _ in 0..60 {
+                    let s = (a * fb - b * fa) / (fb - fa);
+                    let (fs, c) = eval(s)?;
+                    let done = fs.abs() < 1e-13 * target.abs().max(1.0) || (b - a).abs() < 1e-14;
+                    best = Some((fs, c));
+                    if done {
+                        break;
+                    }
+                    if fs * fb > 0.0 {
+                        b = s;
+                        fb = fs;
+                        if side == -1 {
+                            fa *= 0.5;
+                        }
+                        side = -1;
+                    } else {
+                        a = s;
+                        fa = fs;
+                        if side == 1 {
+                            fb *= 0.5;
+                        }
+                        side = 1;
+                    }
+                }
+                match best {
+                    Some((_, c)) => c,
+                    None => {
+                        return Err(Error::NoConvergence {
+                            what: "family member selection",
+                            iterations: 60,
+                            residual: f64::NAN,
+                        })
+                    }
+                }
+            }
+        };
+        PeriodicOrbit::from_correction(
+            self.model,
+            self.kind,
+            &c,
+            epoch_rule(self.kind),
+            &self.corrector.integration,
+        )
+    }
+}
+
+fn check_l(l: usize) -> Result<()> {
+    if l == 1 || l == 2 {
+        Ok(())
+    } else {
+        Err(Error::invalid("libration point", format!("L{l}: families are built about L1 or L2")))
+    }
+}
+
+/// The stop reason is informative only; kept for callers that report it.
+pub fn stop_text(stop: &Stop) -> String {
+    match stop {
+        Stop::MaxMembers => "member limit".into(),
+        Stop::Condition => "stop condition".into(),
+        Stop::StepTooSmall(e) => format!("step too small ({e})"),
+    }
+}
