@@ -11,10 +11,22 @@
 //! Control (B_c(t) = Psi(t)^-1 [0; I]), design sweeps, plots and the J2 variation of
 //! parameters are written once against this trait. [`Normalized`] scales each mode so its
 //! largest position norm over exactly one chief period from the epoch is 1 (B&S Eq. 26).
-
-pub mod floquet;
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `cw.rs` | CW modes of a circular chief (Eq. 14-16) |
+//! | `kepler.rs` | the analytic Keplerian linear motion and the spherical modes (Eq. 17-25, errata) |
+//! | `cartesian.rs` | the Cartesian Keplerian Jordan basis (Fig. 5; derivation in its doc) |
+//! | `floquet.rs` | numerical Floquet modes of a CR3BP periodic orbit (Eq. 35-46) |
+//! | `sweep.rs` | design sweeps with re-scaling and the t0 / T/2 markers (Fig. 7-9) |
 
 use crate::astro::{Error, Mat6, Result, Vec6};
+
+pub mod cartesian;
+pub mod cw;
+pub mod floquet;
+pub mod kepler;
+pub mod sweep;
 
 /// What a mode does over time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -98,6 +110,14 @@ pub fn solve(psi: &Mat6, x: &Vec6, t: f64) -> Result<Vec6> {
     psi.lu().solve(x).ok_or_else(|| Error::Singular {
         what: "fundamental-solution matrix",
         reason: format!("Psi(t = {t}) could not be factorised"),
+    })
+}
+
+/// Solve A X = B for a 6x6 X (a basis change), refusing a singular A.
+pub fn solve_matrix(a: &Mat6, b: &Mat6, what: &'static str) -> Result<Mat6> {
+    a.lu().solve(b).filter(|x| x.iter().all(|v| v.is_finite())).ok_or_else(|| Error::Singular {
+        what,
+        reason: "the matrix could not be factorised".into(),
     })
 }
 
@@ -204,5 +224,9 @@ impl<F: FundamentalSolutions> FundamentalSolutions for Normalized<F> {
     }
     fn eigenvalues(&self) -> Vec<(f64, f64)> {
         self.inner.eigenvalues()
+    }
+    /// Eq. 26: c_bar_i = c_i ||psi_i||, from the inner modes' constants.
+    fn constants(&self, x: &Vec6, t: f64) -> Result<Vec6> {
+        Ok(self.inner.constants(x, t)?.component_mul(&self.scale))
     }
 }
