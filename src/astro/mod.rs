@@ -10,16 +10,20 @@
 //! | [`elements`] | relative element sets (orbit-element differences) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
 //! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
+//! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
+//! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
 
 pub mod constants;
 pub mod control;
 pub mod dynamics;
 pub mod elements;
 pub mod error;
+pub mod floquet;
 pub mod frames;
 pub mod integrate;
 pub mod kepler;
 pub mod modes;
+pub mod periodic;
 
 pub use error::{Error, Result};
 

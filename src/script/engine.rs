@@ -255,6 +255,8 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::cr3bp::register(engine);
     super::kepler::register(engine);
     super::modes::register(engine);
+    super::periodic::register(engine);
+    super::periodic::register_plots(engine, session);
     super::plot::register(engine, session);
     super::plot_modes::register(engine, session);
     super::plan::register(engine, session);

@@ -12,6 +12,7 @@
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
+//! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, Floquet `orbit.modes()` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
 //! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
@@ -59,6 +60,7 @@ pub mod errors;
 pub mod kepler;
 pub mod modes;
 pub mod plan;
+pub mod periodic;
 pub mod plot;
 pub mod plot_modes;
 pub mod resolver;

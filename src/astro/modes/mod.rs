@@ -17,12 +17,14 @@
 //! | `cw.rs` | CW modes of a circular chief (Eq. 14-16) |
 //! | `kepler.rs` | the analytic Keplerian linear motion and the spherical modes (Eq. 17-25, errata) |
 //! | `cartesian.rs` | the Cartesian Keplerian Jordan basis (Fig. 5; derivation in its doc) |
+//! | `floquet.rs` | numerical Floquet modes of a CR3BP periodic orbit (Eq. 35-46) |
 //! | `sweep.rs` | design sweeps with re-scaling and the t0 / T/2 markers (Fig. 7-9) |
 
 use crate::astro::{Error, Mat6, Result, Vec6};
 
 pub mod cartesian;
 pub mod cw;
+pub mod floquet;
 pub mod kepler;
 pub mod sweep;
 
