@@ -519,3 +519,31 @@ mod keplerian {
         assert!(tb.plan.target_error() < 1e-9);
     }
 }
+
+/// Tables 2-4 (CR3BP, Floquet modes of the L2 halos): the paper scripts run through the
+/// engine; their checks (burn times on the k T/16 grid, the burns' dv and the totals at the
+/// tolerances REPRO.md justifies, stated in each script's header) must all pass, and the
+/// time and total rows must be there.
+#[test]
+fn tables_2_to_4_burn_times_and_totals() {
+    use relmo::script::{Relmo, Settings};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/burnett_schaub");
+    let out = std::env::temp_dir().join(format!("relmo-control-{}", std::process::id()));
+    for (script, table, burns) in [
+        ("table2_stable_halo_control.rhai", "Table 2", 3),
+        ("table3_unstable_halo_center.rhai", "Table 3", 5),
+        ("table4_unstable_halo_regulation.rhai", "Table 4", 6),
+    ] {
+        let relmo = Relmo::new(Settings { out_dir: out.clone(), ..Settings::default() });
+        let _ = relmo.run_file(&root.join(script)).unwrap_or_else(|e| panic!("{script}: {e}"));
+        let checks = relmo.checks();
+        let failed: Vec<_> = checks.iter().filter(|c| !c.ok()).map(|c| c.line()).collect();
+        assert!(failed.is_empty(), "{script}: {failed:?}");
+        for k in 1..=burns {
+            let label = format!("{table} tau{k}");
+            assert!(checks.iter().any(|c| c.label == label), "{script}: no row {label}");
+        }
+        assert!(checks.iter().any(|c| c.label == format!("{table} total dv / alpha")));
+        assert!(checks.iter().any(|c| c.label == format!("{table}: number of burns")));
+    }
+}
