@@ -3,14 +3,20 @@
 //! The fuel-optimal impulsive plan (SOCP with clarabel, B_c at every candidate time, the
 //! certificate and the polish) on 100, 1000 and 10000 candidate times. Goal: 2 ms and 20 ms
 //! for 100 and 1000 points, linear growth (cvxpy + Clarabel in Python: 30 ms and 450 ms plus
-//! ~0.8 s set-up). The modes are the CW modes of B&S Eq. 15 about the Table 1 chief's mean
-//! motion (the cost of Psi(t) itself is not what is measured here).
+//! ~0.8 s set-up). `plan_impulsive/kepler/N` is the paper's problem (Table 1 deputy to
+//! c* = (0, 0, 0, 0, 3.61, 0), normalised spherical modes, Psi(t) evaluated at every candidate);
+//! `plan_impulsive/cw/N` the same on the CW modes of B&S Eq. 15 (cheap Psi(t)), and
+//! `full_socp/N` one cone per candidate in a single clarabel solve (no working set).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use relmo::astro::control::grid;
 use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
 use relmo::astro::control::two_burn::two_burn_scan;
-use relmo::astro::modes::{FundamentalSolutions, ModeKind};
+use relmo::astro::dynamics::twobody::TwoBody;
+use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
+use relmo::astro::kepler::Elements;
+use relmo::astro::modes::kepler::SphericalModes;
+use relmo::astro::modes::{FundamentalSolutions, ModeKind, Normalized};
 use relmo::astro::{Mat6, Result, Vec6};
 use std::hint::black_box;
 
@@ -51,11 +57,48 @@ impl FundamentalSolutions for Cw {
 }
 
 fn impulsive(c: &mut Criterion) {
+    let chief = Elements::new(
+        8600.0,
+        0.2,
+        25f64.to_radians(),
+        0.0,
+        270.001f64.to_radians(),
+        90f64.to_radians(),
+    )
+    .expect("chief");
+    let delta =
+        DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians())
+            .expect("delta");
+    let mu = 398600.4418;
+    let kep = Normalized::new(SphericalModes::new(&chief, mu, 0.0).expect("modes")).expect("norm");
+    let x0 = deputy_lvlh_at_epoch(&TwoBody::new(mu), &chief, &delta).expect("deputy");
+    let kc0 = kep.constants(&x0, 0.0).expect("c0");
+    let kc1 = Vec6::new(0.0, 0.0, 0.0, 0.0, 3.61, 0.0);
+    let mut group = c.benchmark_group("plan_impulsive/kepler");
+    group.sample_size(20);
+    for points in [100usize, 1000, 10000] {
+        let opts = ImpulsiveOptions::on(grid(1590.6, 12724.7, points).expect("grid"));
+        group.bench_with_input(BenchmarkId::from_parameter(points), &opts, |b, o| {
+            b.iter(|| plan_impulsive(&kep, black_box(&kc0), black_box(&kc1), o).expect("plan"))
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("full_socp/kepler");
+    group.sample_size(10);
+    for points in [100usize, 1000] {
+        let mut opts = ImpulsiveOptions::on(grid(1590.6, 12724.7, points).expect("grid"));
+        opts.working_set = false;
+        group.bench_with_input(BenchmarkId::from_parameter(points), &opts, |b, o| {
+            b.iter(|| plan_impulsive(&kep, black_box(&kc0), black_box(&kc1), o).expect("plan"))
+        });
+    }
+    group.finish();
+
     let cw = Cw { n: (398600.4418f64 / 8600f64.powi(3)).sqrt() };
     let n = cw.n;
     let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
     let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);
-    let mut group = c.benchmark_group("plan_impulsive");
+    let mut group = c.benchmark_group("plan_impulsive/cw");
     group.sample_size(20);
     for points in [100usize, 1000, 10000] {
         let times = grid(1590.6, 12724.7, points).expect("grid");
