@@ -9,6 +9,7 @@
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
 //! | [`elements`] | relative element sets (orbit-element differences) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
+//! | [`perturb`] | modal constants as osculating states: variation of parameters (J2), first-order expansion |
 
 pub mod constants;
 pub mod dynamics;
@@ -18,6 +19,7 @@ pub mod frames;
 pub mod integrate;
 pub mod kepler;
 pub mod modes;
+pub mod perturb;
 
 pub use error::{Error, Result};
 

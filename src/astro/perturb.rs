@@ -1,0 +1,820 @@
+//! Modal constants as osculating states (B&S Sec. II.B, III.A, IV.B; Eq. 27-34, 47-51, 64-66).
+//!
+//! A set of fundamental solutions Psi(t) solves the reference plant A*(t) (B&S Eq. 28b, 34a):
+//! here the Keplerian modes about an unperturbed chief, [`KeplerReference`]. When the true
+//! motion is not that linear model (J2, nonlinearity, control), x(t) = Psi(t) c(t) still
+//! holds with c varying (Eq. 27b), and the osculating condition (Eq. 28) gives
+//!
+//! ```text
+//! Eq. 29  c' = Psi^-1 (f(x, u, t) - A* x)                          (any true dynamics f)
+//! Eq. 30  c' = Psi^-1 (A(t) - A*(t)) Psi c + Psi^-1 B_x u          (linear about the true chief)
+//! Eq. 33  eps Omega(t) = Psi^-1 (A - A*) Psi
+//! Eq. 50  c(t) ~ (I + int_t0^t eps Omega) c(t0)                    (first order, Eq. 47-49)
+//! Eq. 51  x(t) ~ Psi(t) (I + int_t0^t eps Omega) Psi(t0)^-1 x0
+//! ```
+//!
+//! A(t) is the LVLH plant about the *true* chief ([`plant_at`] with the true gravity, e.g.
+//! J2 of Eq. 64-66; the frame rates include J2's omega_r), integrated alongside the chief:
+//! chief (6) + c (6) = 12 states ([`VopState`]). x is the LVLH state of the deputy relative to
+//! the true chief, so x = Psi c relates the true relative state to the reference modes.
+//!
+//! Readings of the print:
+//! - the sentence before Eq. 30 says "Eq. (30) reduces to linear dynamics"; it is Eq. 29 that
+//!   reduces to Eq. 30 when x stays in the linear regime (f = A x);
+//! - Eq. 28b's `[A(omega*, t)]` and Eq. 29's `[A(alpha*, t)]` are OCR renderings of the same
+//!   reference plant A*(t) (the plant the modes were computed for);
+//! - Eq. 51 writes int_0^t: the lower limit is the modes' epoch t0 (0 in the paper);
+//! - Eq. 66 (the J2 jerk) is lost in the OCR text: it is (grad a) v, see
+//!   [`crate::astro::dynamics::j2`]; the printed Eq. 65 is the J2 part of the gradient only.
+//!
+//! Beyond the paper: [`Model::Stm`] maps the linear STM about the true chief to c (it must
+//! agree with Eq. 30 to integration accuracy), [`Model::Truth`] maps the nonlinear truth
+//! (chief and deputy propagated) to c, and [`history`] re-initialises the modes at chosen
+//! times from the osculating true chief (B&S Sec. IV.B: "the fundamental solutions can always
+//! be re-initialized as needed"), mapping c across by x = Psi_old c_old = Psi_new c_new.
+
+use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm, GravityModel, LvlhStm};
+use crate::astro::dynamics::twobody::gravity_derivative;
+use crate::astro::dynamics::Dynamics;
+use crate::astro::error::require_finite;
+use crate::astro::frames::lvlh::Lvlh;
+use crate::astro::integrate::{propagate, solve, Options, Solution};
+use crate::astro::kepler::{eccentric_to_true, mean_to_eccentric, Elements};
+use crate::astro::modes::FundamentalSolutions;
+use crate::astro::{Error, Mat6, Result, Vec3, Vec6};
+use nalgebra::SVector;
+
+/// Chief inertial state (6) then the modal constants c (6): the state of Eq. 29 / 30.
+pub type VopState = SVector<f64, 12>;
+/// Chief inertial state (6) then int eps Omega (Eq. 50) column-major (36).
+pub type FirstOrderState = SVector<f64, 42>;
+/// A control acceleration u(t, x) in LVLH components (km/s^2), x the relative state.
+pub type Control<'a> = &'a dyn Fn(f64, &Vec6) -> Vec3;
+
+/// Which model produced a history of constants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// B&S Eq. 30: linear dynamics about the true chief, c' = Psi^-1 (A - A*) Psi c.
+    Linear,
+    /// B&S Eq. 29 with the nonlinear relative dynamics f of the true gravity model.
+    Nonlinear,
+    /// B&S Eq. 47-51: c(t) = (I + int eps Omega) c(t0).
+    FirstOrder,
+    /// The linear LVLH STM about the true chief mapped to c: Psi^-1 Phi(t, t0) x0.
+    Stm,
+    /// Chief and deputy propagated in the true gravity model, mapped: c = Psi^-1 x.
+    Truth,
+}
+
+impl Model {
+    /// Every model, in the order of [`Model::name`]s scripts accept.
+    pub const ALL: [Model; 5] =
+        [Model::Linear, Model::Nonlinear, Model::FirstOrder, Model::Stm, Model::Truth];
+
+    /// Script name ("linear", "nonlinear", "first_order", "stm", "truth").
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Linear => "linear",
+            Model::Nonlinear => "nonlinear",
+            Model::FirstOrder => "first_order",
+            Model::Stm => "stm",
+            Model::Truth => "truth",
+        }
+    }
+
+    /// What the model is, with its equation.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Model::Linear => "Eq. 30 (linear about the true chief)",
+            Model::Nonlinear => "Eq. 29 (nonlinear relative dynamics)",
+            Model::FirstOrder => "Eq. 50 (first-order expansion)",
+            Model::Stm => "linear STM about the true chief, mapped to c",
+            Model::Truth => "nonlinear truth (chief and deputy propagated), mapped to c",
+        }
+    }
+
+    /// The model of a script name.
+    pub fn parse(name: &str) -> Option<Model> {
+        Model::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// The unperturbed Keplerian chief whose plant A*(t) the reference modes solve (B&S Eq. 28b).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KeplerReference {
+    /// Elements at the epoch t0.
+    pub elements: Elements,
+    /// Gravitational parameter, km^3/s^2.
+    pub mu: f64,
+    /// Epoch t0 (s): the elements hold at t0.
+    pub t0: f64,
+    n: f64,
+    p: f64,
+    h: f64,
+    m0: f64,
+}
+
+impl KeplerReference {
+    /// The reference chief with `elements` at epoch `t0`.
+    pub fn new(elements: &Elements, mu: f64, t0: f64) -> Result<Self> {
+        let el = elements.validated()?;
+        require_finite("gravitational parameter", mu)?;
+        require_finite("epoch", t0)?;
+        if mu <= 0.0 {
+            return Err(Error::invalid(
+                "gravitational parameter",
+                format!("mu = {mu} must be > 0"),
+            ));
+        }
+        let p = el.semi_latus_rectum();
+        Ok(KeplerReference {
+            elements: el,
+            mu,
+            t0,
+            n: el.mean_motion(mu),
+            p,
+            h: (mu * p).sqrt(),
+            m0: el.mean_anomaly(),
+        })
+    }
+
+    /// The osculating Keplerian chief of an inertial state at t0 (for re-initialisation).
+    pub fn osculating(mu: f64, chief: &Vec6, t0: f64) -> Result<Self> {
+        Self::new(&Elements::from_state(mu, chief)?, mu, t0)
+    }
+
+    /// Period of the reference chief (s).
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.n
+    }
+
+    /// Inertial state of the reference chief at t (Kepler's equation).
+    pub fn chief_state(&self, t: f64) -> Result<Vec6> {
+        Ok(self.elements.propagate(self.mu, t - self.t0)?.to_state(self.mu))
+    }
+
+    /// A*(t): the two-body LVLH plant at the reference chief (B&S Eq. 28b), in closed form
+    /// from r, r' and h: with w = h / r^2 and w' = -2 h r' / r^3,
+    /// A* = [[0, I], [K, -2 [w e_z x]]], K = [[2 mu/r^3 + w^2, w', 0], [-w', w^2 - mu/r^3, 0],
+    /// [0, 0, -mu/r^3]] (the two-body case of [`plant_at`]; tested equal to it).
+    pub fn plant(&self, t: f64) -> Result<Mat6> {
+        let e = self.elements.e;
+        let ecc = mean_to_eccentric(self.m0 + self.n * (t - self.t0), e)?;
+        let (sf, cf) = eccentric_to_true(ecc, e).sin_cos();
+        let r = self.p / (1.0 + e * cf);
+        let rdot = self.h / self.p * e * sf;
+        let w = self.h / (r * r);
+        let wd = -2.0 * w * rdot / r;
+        let k = self.mu / (r * r * r);
+        let mut a = Mat6::zeros();
+        a[(0, 3)] = 1.0;
+        a[(1, 4)] = 1.0;
+        a[(2, 5)] = 1.0;
+        a[(3, 0)] = 2.0 * k + w * w;
+        a[(3, 1)] = wd;
+        a[(4, 0)] = -wd;
+        a[(4, 1)] = w * w - k;
+        a[(5, 2)] = -k;
+        a[(3, 4)] = 2.0 * w;
+        a[(4, 3)] = -2.0 * w;
+        Ok(a)
+    }
+}
+
+/// Solve Psi y = b (the Psi^-1 of Eq. 29-33) by LU, refusing a singular Psi.
+fn psi_solve(psi: &Mat6, b: &Vec6, t: f64) -> Result<Vec6> {
+    psi.lu().solve(b).ok_or_else(|| Error::Singular {
+        what: "fundamental-solution matrix",
+        reason: format!("Psi(t = {t}) could not be factorised"),
+    })
+}
+
+fn split(x: &Vec6) -> (Vec3, Vec3) {
+    (Vec3::new(x[0], x[1], x[2]), Vec3::new(x[3], x[4], x[5]))
+}
+
+/// Integrate `rhs` (which may fail) with [`solve`]; a failure of the right-hand side that made
+/// the solve fail is reported instead of the integrator's "non-finite" message.
+fn solve_fallible<const N: usize>(
+    rhs: impl Fn(f64, &SVector<f64, N>) -> Result<SVector<f64, N>>,
+    t0: f64,
+    y0: SVector<f64, N>,
+    t1: f64,
+    opts: &Options,
+) -> Result<Solution<SVector<f64, N>>> {
+    let mut failure: Option<Error> = None;
+    let out = solve(
+        |t, y: &SVector<f64, N>, dy: &mut SVector<f64, N>| match rhs(t, y) {
+            Ok(d) => *dy = d,
+            Err(e) => {
+                failure.get_or_insert(e);
+                dy.fill(f64::NAN);
+            }
+        },
+        t0,
+        y0,
+        t1,
+        opts,
+    );
+    match (out, failure) {
+        (Err(_), Some(e)) => Err(e),
+        (out, _) => out,
+    }
+}
+
+/// One setting of the variation of parameters: reference modes (epoch t0) with the Keplerian
+/// reference chief they solve, the true gravity model, and the true chief at t0.
+pub struct Osculating<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?Sized> {
+    /// Psi(t), solving A*(t) of `reference`.
+    pub modes: &'a F,
+    /// The chief of A*(t) (same epoch as the modes).
+    pub reference: KeplerReference,
+    /// The true gravity (J2Gravity for B&S Sec. IV.B; TwoBody for J2 off).
+    pub gravity: &'a G,
+    /// The true chief's inertial state at t0.
+    pub chief0: Vec6,
+}
+
+impl<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?Sized> Osculating<'a, F, G> {
+    /// A setting; the modes' epoch must be the reference's.
+    pub fn new(
+        modes: &'a F,
+        reference: KeplerReference,
+        gravity: &'a G,
+        chief0: &Vec6,
+    ) -> Result<Self> {
+        for k in 0..6 {
+            require_finite("chief state", chief0[k])?;
+        }
+        if (modes.epoch() - reference.t0).abs() > 1e-9 * reference.period() {
+            return Err(Error::invalid(
+                "reference chief",
+                format!(
+                    "the modes' epoch {} differs from the reference chief's epoch {}",
+                    modes.epoch(),
+                    reference.t0
+                ),
+            ));
+        }
+        Lvlh::from_chief(gravity, chief0)?;
+        Ok(Osculating { modes, reference, gravity, chief0: *chief0 })
+    }
+
+    /// The epoch t0.
+    pub fn t0(&self) -> f64 {
+        self.reference.t0
+    }
+
+    /// Modal constants of x at the epoch: Psi(t0)^-1 x.
+    pub fn constants0(&self, x: &Vec6) -> Result<Vec6> {
+        self.modes.constants(x, self.t0())
+    }
+
+    /// A(t) - A*(t): the true plant about the true chief minus the reference plant.
+    pub fn plant_difference(&self, t: f64, chief: &Vec6) -> Result<Mat6> {
+        Ok(plant_at(self.gravity, chief) - self.reference.plant(t)?)
+    }
+
+    /// B&S Eq. 33: eps Omega(t) = Psi^-1 (A - A*) Psi.
+    pub fn omega(&self, t: f64, chief: &Vec6) -> Result<Mat6> {
+        let psi = self.modes.psi(t)?;
+        let d = self.plant_difference(t, chief)? * psi;
+        psi.lu().solve(&d).ok_or_else(|| Error::Singular {
+            what: "fundamental-solution matrix",
+            reason: format!("Psi(t = {t}) could not be factorised"),
+        })
+    }
+
+    /// B&S Eq. 30: c' = Psi^-1 ((A - A*) Psi c + B_x u), B_x = [0; I] (u in LVLH, km/s^2).
+    pub fn rate_linear(&self, t: f64, chief: &Vec6, c: &Vec6, u: &Vec3) -> Result<Vec6> {
+        let psi = self.modes.psi(t)?;
+        let mut y = self.plant_difference(t, chief)? * (psi * c);
+        y[3] += u.x;
+        y[4] += u.y;
+        y[5] += u.z;
+        psi_solve(&psi, &y, t)
+    }
+
+    /// B&S Eq. 29: c' = Psi^-1 (f(x, u, t) - A* x), x = Psi c, with f the nonlinear LVLH
+    /// relative dynamics of the true gravity about the true chief:
+    /// rho'' = C (a(r_d) - a(r_c)) - 2 w x rho' - w' x rho - w x (w x rho) + u.
+    pub fn rate_nonlinear(&self, t: f64, chief: &Vec6, c: &Vec6, u: &Vec3) -> Result<Vec6> {
+        let psi = self.modes.psi(t)?;
+        let x = psi * c;
+        let f = self.relative_rate(chief, &x, u);
+        let y = f - self.reference.plant(t)? * x;
+        psi_solve(&psi, &y, t)
+    }
+
+    /// f(x, u): the nonlinear LVLH relative dynamics of the true gravity (Eq. 27a).
+    pub fn relative_rate(&self, chief: &Vec6, x: &Vec6, u: &Vec3) -> Vec6 {
+        let (rc, vc) = split(chief);
+        let ac = self.gravity.acceleration(&rc);
+        let frame = Lvlh::new_unchecked(&rc, &vc, &ac, &self.gravity.jerk(&rc, &vc));
+        let (rho, rho_p) = split(x);
+        let rd = rc + frame.dcm.transpose() * rho;
+        let da = frame.dcm * (self.gravity.acceleration(&rd) - ac);
+        let (w, wd) = (frame.omega, frame.omega_dot);
+        let acc = da - w.cross(&rho_p) * 2.0 - wd.cross(&rho) - w.cross(&w.cross(&rho)) + u;
+        Vec6::new(rho_p.x, rho_p.y, rho_p.z, acc.x, acc.y, acc.z)
+    }
+
+    fn vop(
+        &self,
+        nonlinear: bool,
+        c0: &Vec6,
+        t1: f64,
+        opts: &Options,
+        control: Option<Control>,
+    ) -> Result<VopSolution> {
+        let mut y0 = VopState::zeros();
+        y0.fixed_rows_mut::<6>(0).copy_from(&self.chief0);
+        y0.fixed_rows_mut::<6>(6).copy_from(c0);
+        let rhs = |t: f64, y: &VopState| -> Result<VopState> {
+            let chief: Vec6 = y.fixed_rows::<6>(0).into_owned();
+            let c: Vec6 = y.fixed_rows::<6>(6).into_owned();
+            let u = match control {
+                Some(u) => u(t, &(self.modes.psi(t)? * c)),
+                None => Vec3::zeros(),
+            };
+            let dc = if nonlinear {
+                self.rate_nonlinear(t, &chief, &c, &u)?
+            } else {
+                self.rate_linear(t, &chief, &c, &u)?
+            };
+            let dchief = gravity_derivative(self.gravity, &chief);
+            let mut dy = VopState::zeros();
+            dy.fixed_rows_mut::<6>(0).copy_from(&dchief);
+            dy.fixed_rows_mut::<6>(6).copy_from(&dc);
+            Ok(dy)
+        };
+        Ok(VopSolution { solution: solve_fallible(rhs, self.t0(), y0, t1, opts)? })
+    }
+
+    /// B&S Eq. 30 integrated alongside the true chief from c(t0) = c0 to t1 (optional
+    /// control u(t, x)).
+    pub fn linear(
+        &self,
+        c0: &Vec6,
+        t1: f64,
+        opts: &Options,
+        control: Option<Control>,
+    ) -> Result<VopSolution> {
+        self.vop(false, c0, t1, opts, control)
+    }
+
+    /// B&S Eq. 29 integrated alongside the true chief (nonlinear relative dynamics).
+    pub fn nonlinear(
+        &self,
+        c0: &Vec6,
+        t1: f64,
+        opts: &Options,
+        control: Option<Control>,
+    ) -> Result<VopSolution> {
+        self.vop(true, c0, t1, opts, control)
+    }
+
+    /// B&S Eq. 49-50: int_t0^t eps Omega integrated alongside the true chief (42 states).
+    pub fn first_order(&self, t1: f64, opts: &Options) -> Result<FirstOrderSolution> {
+        let mut y0 = FirstOrderState::zeros();
+        y0.fixed_rows_mut::<6>(0).copy_from(&self.chief0);
+        let rhs = |t: f64, y: &FirstOrderState| -> Result<FirstOrderState> {
+            let chief: Vec6 = y.fixed_rows::<6>(0).into_owned();
+            let om = self.omega(t, &chief)?;
+            let mut dy = FirstOrderState::zeros();
+            dy.fixed_rows_mut::<6>(0).copy_from(&gravity_derivative(self.gravity, &chief));
+            dy.as_mut_slice()[6..].copy_from_slice(om.as_slice());
+            Ok(dy)
+        };
+        Ok(FirstOrderSolution { solution: solve_fallible(rhs, self.t0(), y0, t1, opts)? })
+    }
+
+    /// The linear LVLH STM about the true chief (Phi' = A(t) Phi), t0 to t1.
+    pub fn stm(&self, t1: f64, opts: &Options) -> Result<LvlhStm> {
+        propagate_lvlh_stm(self.gravity, self.t0(), &self.chief0, t1, opts)
+    }
+}
+
+impl<F: FundamentalSolutions + ?Sized, G: GravityModel + Dynamics> Osculating<'_, F, G> {
+    /// The nonlinear truth: the true chief and the deputy x0 (LVLH at t0) propagated in the
+    /// true gravity model from t0 to t1.
+    pub fn truth(&self, x0: &Vec6, t1: f64, opts: &Options) -> Result<Truth<'_, G>> {
+        let frame = Lvlh::from_chief(self.gravity, &self.chief0)?;
+        let deputy0 = frame.to_inertial(x0);
+        let chief = propagate(self.gravity, self.t0(), self.chief0, t1, opts)?;
+        let deputy = propagate(self.gravity, self.t0(), deputy0, t1, opts)?;
+        Ok(Truth { gravity: self.gravity, chief, deputy })
+    }
+}
+
+/// A solution of Eq. 29 or 30: the true chief and c(t), dense in time.
+#[derive(Debug, Clone)]
+pub struct VopSolution {
+    /// The 12-state solution: chief (r, v), then c.
+    pub solution: Solution<VopState>,
+}
+
+impl VopSolution {
+    /// c(t).
+    pub fn constants_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(6).into_owned())
+    }
+    /// The true chief's inertial state at t.
+    pub fn chief_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
+    }
+}
+
+/// The first-order expansion (Eq. 50-51), dense in time.
+#[derive(Debug, Clone)]
+pub struct FirstOrderSolution {
+    /// The 42-state solution: chief (r, v), then int eps Omega column-major.
+    pub solution: Solution<FirstOrderState>,
+}
+
+impl FirstOrderSolution {
+    /// int_t0^t eps Omega (Eq. 50).
+    pub fn integral_at(&self, t: f64) -> Result<Mat6> {
+        let y = self.solution.state_at(t)?;
+        Ok(Mat6::from_column_slice(&y.as_slice()[6..]))
+    }
+    /// Eq. 50: c(t) ~ (I + int eps Omega) c0.
+    pub fn constants_at(&self, c0: &Vec6, t: f64) -> Result<Vec6> {
+        Ok(c0 + self.integral_at(t)? * c0)
+    }
+    /// Eq. 51: x(t) ~ Psi(t) (I + int eps Omega) Psi(t0)^-1 x0.
+    pub fn state_at<F: FundamentalSolutions + ?Sized>(
+        &self,
+        modes: &F,
+        x0: &Vec6,
+        t: f64,
+    ) -> Result<Vec6> {
+        let c0 = modes.constants(x0, self.solution.t0())?;
+        Ok(modes.psi(t)? * self.constants_at(&c0, t)?)
+    }
+    /// The true chief's inertial state at t.
+    pub fn chief_at(&self, t: f64) -> Result<Vec6> {
+        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
+    }
+}
+
+/// The nonlinear truth: chief and deputy propagated in the true gravity model.
+#[derive(Debug, Clone)]
+pub struct Truth<'a, G> {
+    gravity: &'a G,
+    /// The chief's inertial trajectory.
+    pub chief: Solution<Vec6>,
+    /// The deputy's inertial trajectory.
+    pub deputy: Solution<Vec6>,
+}
+
+impl<G: GravityModel> Truth<'_, G> {
+    /// The deputy's LVLH state relative to the chief at t (B&S Eq. 12).
+    pub fn relative_at(&self, t: f64) -> Result<Vec6> {
+        let frame = Lvlh::from_chief(self.gravity, &self.chief.state_at(t)?)?;
+        Ok(frame.to_lvlh(&self.deputy.state_at(t)?))
+    }
+    /// The chief's inertial state at t.
+    pub fn chief_at(&self, t: f64) -> Result<Vec6> {
+        self.chief.state_at(t)
+    }
+}
+
+/// Builds the reference modes of a segment from the osculating chief elements at its epoch
+/// t0 (the modes' epoch is t0). For the Keplerian modes: `SphericalModes::new(el, mu, t0)`,
+/// normalised or not.
+pub type ModesFactory<'a> = dyn Fn(&Elements, f64) -> Result<Box<dyn FundamentalSolutions>> + 'a;
+
+/// What [`history`] computes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HistorySpec {
+    /// The model of c(t).
+    pub model: Model,
+    /// Final time (the history starts at the epoch t0).
+    pub t_end: f64,
+    /// Number of samples, evenly spaced on [t0, t_end] (both ends included), >= 2.
+    pub points: usize,
+    /// Times in (t0, t_end) where new modes start from the osculating true chief.
+    pub reinit: Vec<f64>,
+    /// Integration settings of every propagation.
+    pub opts: Options,
+}
+
+/// c(t) sampled over time, with the model that produced it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstantsHistory {
+    /// The model (None for derived histories such as differences).
+    pub model: Option<Model>,
+    /// What the history is ("Eq. 30 (linear about the true chief), J2").
+    pub label: String,
+    /// The epoch of the first modes.
+    pub t0: f64,
+    /// The reference (unperturbed) period of the first modes, s.
+    pub period: f64,
+    /// Sample times.
+    pub times: Vec<f64>,
+    /// c at each sample, in the modes of its segment.
+    pub constants: Vec<Vec6>,
+    /// The relative state x = Psi c (LVLH about the true chief) at each sample.
+    pub states: Vec<Vec6>,
+    /// Segment (0 before the first re-initialisation) of each sample.
+    pub segment: Vec<usize>,
+    /// Re-initialisation times.
+    pub reinit: Vec<f64>,
+    /// Names of the modes the constants weigh.
+    pub names: [&'static str; 6],
+}
+
+enum Run<'a, G> {
+    Vop(VopSolution),
+    First(FirstOrderSolution, Vec6),
+    Stm(LvlhStm, Vec6),
+    Truth(Truth<'a, G>),
+}
+
+impl<G: GravityModel> Run<'_, G> {
+    fn chief_at(&self, t: f64) -> Result<Vec6> {
+        match self {
+            Run::Vop(s) => s.chief_at(t),
+            Run::First(s, _) => s.chief_at(t),
+            Run::Stm(s, _) => s.chief_state_at(t),
+            Run::Truth(s) => s.chief_at(t),
+        }
+    }
+    /// c(t) in `modes`, and the relative state x(t).
+    fn at<F: FundamentalSolutions + ?Sized>(&self, modes: &F, t: f64) -> Result<(Vec6, Vec6)> {
+        match self {
+            Run::Vop(s) => {
+                let c = s.constants_at(t)?;
+                Ok((c, modes.psi(t)? * c))
+            }
+            Run::First(s, c0) => {
+                let c = s.constants_at(c0, t)?;
+                Ok((c, modes.psi(t)? * c))
+            }
+            Run::Stm(s, x0) => {
+                let x = s.stm_at(t)? * x0;
+                Ok((modes.constants(&x, t)?, x))
+            }
+            Run::Truth(s) => {
+                let x = s.relative_at(t)?;
+                Ok((modes.constants(&x, t)?, x))
+            }
+        }
+    }
+}
+
+/// c(t) of the relative state x0 (LVLH about the true chief at t0) under `gravity`, in the
+/// modes `factory` builds about the chief elements `chief` at t0, re-initialised at
+/// `spec.reinit` from the osculating true chief (elements from its state with
+/// `gravity.mu()`), c mapped across by Psi_new(t_r) c_new = x(t_r).
+pub fn history<G: GravityModel + Dynamics>(
+    gravity: &G,
+    chief: &Elements,
+    t0: f64,
+    x0: &Vec6,
+    factory: &ModesFactory,
+    spec: &HistorySpec,
+) -> Result<ConstantsHistory> {
+    require_finite("final time", spec.t_end)?;
+    for k in 0..6 {
+        require_finite("relative state", x0[k])?;
+    }
+    if spec.t_end <= t0 {
+        return Err(Error::invalid(
+            "final time",
+            format!("t_end = {} must be after the epoch {t0}", spec.t_end),
+        ));
+    }
+    if spec.points < 2 {
+        return Err(Error::invalid(
+            "points",
+            format!("points = {} must be at least 2", spec.points),
+        ));
+    }
+    let mut reinit = spec.reinit.clone();
+    reinit.sort_by(f64::total_cmp);
+    reinit.dedup();
+    if let Some(bad) = reinit.iter().find(|&&t| !(t > t0 && t < spec.t_end)) {
+        return Err(Error::invalid(
+            "re-initialisation time",
+            format!("t = {bad} must lie inside ({t0}, {})", spec.t_end),
+        ));
+    }
+    let mu = gravity.mu();
+    let mut modes = factory(chief, t0)?;
+    let mut reference = KeplerReference::new(chief, mu, t0)?;
+    let period = reference.period();
+    let names = modes.names();
+    let mut chief_state = chief.to_state(mu);
+    let mut x = *x0;
+    let n = spec.points;
+    let span = spec.t_end - t0;
+    let times: Vec<f64> = (0..n)
+        .map(|k| if k + 1 == n { spec.t_end } else { t0 + span * k as f64 / (n - 1) as f64 })
+        .collect();
+    let mut constants = Vec::with_capacity(n);
+    let mut segment = Vec::with_capacity(n);
+    let mut states = Vec::with_capacity(n);
+    let bounds: Vec<f64> = std::iter::once(t0).chain(reinit.iter().copied()).collect();
+    let mut next = 0;
+    for (s, &ta) in bounds.iter().enumerate() {
+        let tb = bounds.get(s + 1).copied().unwrap_or(spec.t_end);
+        if s > 0 {
+            modes = factory(&Elements::from_state(mu, &chief_state)?, ta)?;
+            reference = KeplerReference::osculating(mu, &chief_state, ta)?;
+        }
+        let osc = Osculating::new(modes.as_ref(), reference, gravity, &chief_state)?;
+        let c0 = osc.constants0(&x)?;
+        let run = match spec.model {
+            Model::Linear => Run::Vop(osc.linear(&c0, tb, &spec.opts, None)?),
+            Model::Nonlinear => Run::Vop(osc.nonlinear(&c0, tb, &spec.opts, None)?),
+            Model::FirstOrder => Run::First(osc.first_order(tb, &spec.opts)?, c0),
+            Model::Stm => Run::Stm(osc.stm(tb, &spec.opts)?, x),
+            Model::Truth => Run::Truth(osc.truth(&x, tb, &spec.opts)?),
+        };
+        let last = s + 1 == bounds.len();
+        while next < n && (times[next] < tb || last) {
+            let (c, xs) = run.at(modes.as_ref(), times[next])?;
+            constants.push(c);
+            states.push(xs);
+            segment.push(s);
+            next += 1;
+        }
+        if !last {
+            chief_state = run.chief_at(tb)?;
+            x = run.at(modes.as_ref(), tb)?.1;
+        }
+    }
+    Ok(ConstantsHistory {
+        model: Some(spec.model),
+        label: spec.model.describe().to_string(),
+        t0,
+        period,
+        times,
+        constants,
+        states,
+        segment,
+        reinit,
+        names,
+    })
+}
+
+/// Pearson correlation of two equally long series (None when either is constant).
+pub fn pearson(a: &[f64], b: &[f64]) -> Option<f64> {
+    let n = a.len().min(b.len());
+    if n < 2 {
+        return None;
+    }
+    let ma = a[..n].iter().sum::<f64>() / n as f64;
+    let mb = b[..n].iter().sum::<f64>() / n as f64;
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for k in 0..n {
+        let (da, db) = (a[k] - ma, b[k] - mb);
+        sab += da * db;
+        saa += da * da;
+        sbb += db * db;
+    }
+    let r = sab / (saa * sbb).sqrt();
+    r.is_finite().then_some(r)
+}
+
+impl ConstantsHistory {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    fn check_index(i: usize) -> Result<()> {
+        if i < 6 {
+            Ok(())
+        } else {
+            Err(Error::invalid("constant index", format!("{i} must be 0..5 (0 is c1)")))
+        }
+    }
+
+    /// c_i at every sample (i 0-based: 0 is c1).
+    pub fn values(&self, i: usize) -> Result<Vec<f64>> {
+        Self::check_index(i)?;
+        Ok(self.constants.iter().map(|c| c[i]).collect())
+    }
+
+    /// c_i(t) - c_i(t0) at every sample.
+    pub fn changes(&self, i: usize) -> Result<Vec<f64>> {
+        let v = self.values(i)?;
+        let first = v.first().copied().unwrap_or(0.0);
+        Ok(v.into_iter().map(|x| x - first).collect())
+    }
+
+    /// Range (max - min) of each constant over each reference orbit [t0 + kT, t0 + (k+1)T]
+    /// (both ends included; a last partial orbit counts when it has samples).
+    pub fn per_orbit_ranges(&self) -> Vec<Vec6> {
+        let t_last = self.times.last().copied().unwrap_or(self.t0);
+        let orbits = ((t_last - self.t0) / self.period - 1e-9).ceil().max(1.0) as usize;
+        let tol = 1e-9 * self.period;
+        (0..orbits)
+            .map(|k| {
+                let (a, b) = (
+                    self.t0 + k as f64 * self.period - tol,
+                    self.t0 + (k + 1) as f64 * self.period + tol,
+                );
+                let (lo, hi) = self
+                    .times
+                    .iter()
+                    .zip(&self.constants)
+                    .filter(|(t, _)| **t >= a && **t <= b)
+                    .fold(
+                        (Vec6::repeat(f64::INFINITY), Vec6::repeat(f64::NEG_INFINITY)),
+                        |(lo, hi), (_, c)| (lo.inf(c), hi.sup(c)),
+                    );
+                (hi - lo).map(|d| if d.is_finite() { d } else { 0.0 })
+            })
+            .collect()
+    }
+
+    /// Pearson correlation of the changes c_i(t) - c_i(t0) and c_j(t) - c_j(t0) over the
+    /// samples (B&S Fig. 10: c5 and c6 move oppositely, a correlation near -1).
+    pub fn correlation(&self, i: usize, j: usize) -> Result<f64> {
+        let (a, b) = (self.changes(i)?, self.changes(j)?);
+        pearson(&a, &b).ok_or_else(|| Error::Singular {
+            what: "correlation",
+            reason: format!("c{} or c{} does not change", i + 1, j + 1),
+        })
+    }
+
+    /// Pearson correlation of the sample-to-sample increments of c_i and c_j (do they move
+    /// oppositely step by step?). Increments across a re-initialisation are skipped.
+    pub fn increment_correlation(&self, i: usize, j: usize) -> Result<f64> {
+        let (a, b) = (self.values(i)?, self.values(j)?);
+        let keep = |k: &usize| self.segment[*k] == self.segment[*k + 1];
+        let da: Vec<f64> =
+            (0..a.len().saturating_sub(1)).filter(keep).map(|k| a[k + 1] - a[k]).collect();
+        let db: Vec<f64> =
+            (0..b.len().saturating_sub(1)).filter(keep).map(|k| b[k + 1] - b[k]).collect();
+        pearson(&da, &db).ok_or_else(|| Error::Singular {
+            what: "correlation",
+            reason: format!("c{} or c{} does not change", i + 1, j + 1),
+        })
+    }
+
+    /// Largest |c_i| over the samples, per constant (for difference histories).
+    pub fn max_abs(&self) -> Vec6 {
+        self.constants.iter().fold(Vec6::zeros(), |m, c| m.sup(&c.abs()))
+    }
+
+    /// Largest |c_i(t) - c_i(t0)| over the samples, per constant.
+    pub fn max_abs_change(&self) -> Vec6 {
+        let first = self.constants.first().copied().unwrap_or_else(Vec6::zeros);
+        self.constants.iter().fold(Vec6::zeros(), |m, c| m.sup(&(c - first).abs()))
+    }
+
+    /// self - other sample by sample (same times and segments required).
+    pub fn difference(&self, other: &ConstantsHistory) -> Result<ConstantsHistory> {
+        let same_times = self.times.len() == other.times.len()
+            && self
+                .times
+                .iter()
+                .zip(&other.times)
+                .all(|(a, b)| (a - b).abs() <= 1e-9 * self.period);
+        if !same_times || self.segment != other.segment {
+            return Err(Error::invalid(
+                "histories",
+                format!(
+                    "a difference needs the same sample times and re-initialisations ({} and {} samples)",
+                    self.len(),
+                    other.len()
+                ),
+            ));
+        }
+        Ok(ConstantsHistory {
+            model: None,
+            label: format!("[{}] - [{}]", self.label, other.label),
+            constants: self.constants.iter().zip(&other.constants).map(|(a, b)| a - b).collect(),
+            states: self.states.iter().zip(&other.states).map(|(a, b)| a - b).collect(),
+            ..self.clone()
+        })
+    }
+
+    /// CSV text: a `# label` line, the header `t,c1,..,c6,x,y,z,xdot,ydot,zdot,segment` and one
+    /// row per sample (shortest round-trip decimal form of each number).
+    pub fn to_csv(&self) -> String {
+        let mut s = format!(
+            "# {}\nt,c1,c2,c3,c4,c5,c6,x,y,z,xdot,ydot,zdot,segment\n",
+            self.label.replace('\n', " ")
+        );
+        for (k, t) in self.times.iter().enumerate() {
+            s.push_str(&t.to_string());
+            for v in self.constants[k].iter().chain(self.states[k].iter()) {
+                s.push(',');
+                s.push_str(&v.to_string());
+            }
+            s.push_str(&format!(",{}\n", self.segment[k]));
+        }
+        s
+    }
+}
