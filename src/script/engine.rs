@@ -256,6 +256,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::kepler::register(engine);
     super::modes::register(engine);
     super::plot::register(engine, session);
+    super::perturb::register(engine, session);
     register_checks(engine, session);
 }
 

@@ -11,6 +11,7 @@
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
+//! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51, Fig. 10), `plot_constants`, CSV |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
@@ -56,6 +57,7 @@ pub mod engine;
 pub mod errors;
 pub mod kepler;
 pub mod modes;
+pub mod perturb;
 pub mod plot;
 pub mod resolver;
 pub mod units;

@@ -1,0 +1,592 @@
+//! `chief.osculating(x0, #{...})`: modal constants as osculating states (B&S Eq. 29-33, 47-51;
+//! Fig. 10) as the script type `ConstantsHistory`, with `plot_constants(...)` (one panel per
+//! constant) and CSV export.
+//!
+//! The history is built from the `Kepler` chief rather than from a `Modes` value: the
+//! variation of parameters needs the chief the modes were built about (for A*(t), the true
+//! J2 chief and the re-initialisations), and `chief.osculating` builds the modes itself
+//! (`modes: "spherical"` or `"cartesian"`, normalised by Eq. 26 unless `normalize: false`), so
+//! modes and chief cannot disagree. The constants are those of `chief.modes(kind)`.
+
+use super::args::{vector, Options};
+use super::checks::fmt_num;
+use super::engine::Session;
+use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::kepler::KeplerChief;
+use super::modes::{six, ModalConstants};
+use crate::astro::dynamics::j2::J2Gravity;
+use crate::astro::dynamics::twobody::TwoBody;
+use crate::astro::integrate::Options as IntegrationOptions;
+use crate::astro::kepler::Elements;
+use crate::astro::modes::cartesian::CartesianModes;
+use crate::astro::modes::kepler::SphericalModes;
+use crate::astro::modes::{FundamentalSolutions, Normalized};
+use crate::astro::perturb::{history, ConstantsHistory, HistorySpec, Model};
+use crate::astro::{Result, Vec6};
+use crate::plot::{self, Color, Figure2d, Grid, LineStyle, Series, VLine};
+use rhai::{Array, Dynamic, Engine, Map, INT};
+use std::fmt;
+use std::path::{Component, Path, PathBuf};
+use std::rc::Rc;
+
+/// The script type `ConstantsHistory`: c(t) of one model, shared cheaply between variables.
+#[derive(Debug, Clone)]
+pub struct History(pub Rc<ConstantsHistory>);
+
+impl fmt::Display for History {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let h = &self.0;
+        let span = h.times.last().map_or(0.0, |t| (t - h.t0) / h.period);
+        write!(
+            f,
+            "ConstantsHistory: {} ({} samples over {} orbits",
+            h.label,
+            h.len(),
+            fmt_num(span)
+        )?;
+        if !h.reinit.is_empty() {
+            write!(f, ", {} re-initialisations", h.reinit.len())?;
+        }
+        write!(f, ")")?;
+        let show = |c: &Vec6| c.iter().map(|x| fmt_num(*x)).collect::<Vec<_>>().join(", ");
+        if let (Some(a), Some(b)) = (h.constants.first(), h.constants.last()) {
+            write!(f, "\n  c(t0) = ({})\n  c(t1) = ({})", show(a), show(b))?;
+        }
+        Ok(())
+    }
+}
+
+/// Option keys of `osculating`.
+const OSCULATING_KEYS: &[&str] =
+    &["model", "j2", "orbits", "points", "modes", "normalize", "reinit", "reinit_every", "tol"];
+
+/// Build the reference modes of a segment (the `modes` option).
+fn factory(
+    kind: &str,
+    normalize: bool,
+    mu: f64,
+) -> RhaiResult<impl Fn(&Elements, f64) -> Result<Box<dyn FundamentalSolutions>>> {
+    let spherical = match kind {
+        "spherical" => true,
+        "cartesian" => false,
+        other => {
+            return Err(runtime_error(format!(
+                "osculating: modes \"{other}\" not available (known: spherical, cartesian; the CW modes solve only the circular plant, which a J2 chief leaves at once)"
+            )))
+        }
+    };
+    Ok(move |el: &Elements, t0: f64| -> Result<Box<dyn FundamentalSolutions>> {
+        Ok(match (spherical, normalize) {
+            (true, true) => Box::new(Normalized::new(SphericalModes::new(el, mu, t0)?)?),
+            (true, false) => Box::new(SphericalModes::new(el, mu, t0)?),
+            (false, true) => Box::new(Normalized::new(CartesianModes::new(el, mu, t0)?)?),
+            (false, false) => Box::new(CartesianModes::new(el, mu, t0)?),
+        })
+    })
+}
+
+/// `chief.osculating(x0, options)`.
+fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<History> {
+    let x0 = six(x0, "osculating: x0")?;
+    let o = Options::new(map, "osculating", OSCULATING_KEYS)?;
+    let name = o.string_or("model", "linear")?;
+    let model = Model::parse(&name).ok_or_else(|| {
+        let known: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
+        runtime_error(format!("osculating: unknown model \"{name}\" (known: {})", known.join(", ")))
+    })?;
+    let j2 = o.bool_or("j2", chief.j2)?;
+    let orbits = o.number_or("orbits", 1.0)?;
+    if !(orbits > 0.0 && orbits <= 1000.0) {
+        return Err(runtime_error(format!("osculating: orbits = {orbits} must be in (0, 1000]")));
+    }
+    let points = o.number_or("points", 400.0)?;
+    if !((2.0..=1e6).contains(&points) && points.fract() == 0.0) {
+        return Err(runtime_error(format!(
+            "osculating: points = {points} must be an integer in 2..=1000000"
+        )));
+    }
+    let tol = o.number_or("tol", if model == Model::Truth { 1e-13 } else { 1e-12 })?;
+    if !(tol > 0.0 && tol < 1e-3) {
+        return Err(runtime_error(format!("osculating: tol = {tol} must be in (0, 1e-3)")));
+    }
+    let mu = chief.body.mu;
+    let period = chief.elements.period(mu);
+    let t_end = orbits * period;
+    let mut reinit: Vec<f64> = match o.get("reinit") {
+        Some(v) => vector(v, "osculating: option `reinit`")?.iter().copied().collect(),
+        None => Vec::new(),
+    };
+    if let Some(every) = o.number_opt("reinit_every")? {
+        if every <= 0.0 {
+            return Err(runtime_error(format!(
+                "osculating: reinit_every = {every} must be a positive number of orbits"
+            )));
+        }
+        let mut k = 1.0;
+        while k * every * period < t_end * (1.0 - 1e-12) {
+            reinit.push(k * every * period);
+            k += 1.0;
+        }
+    }
+    let make = factory(&o.string_or("modes", "spherical")?, o.bool_or("normalize", true)?, mu)?;
+    let spec = HistorySpec {
+        model,
+        t_end,
+        points: points as usize,
+        reinit,
+        opts: IntegrationOptions::with_tol(tol, tol),
+    };
+    let mut h = if j2 {
+        history(&J2Gravity::of_body(&chief.body), &chief.elements, 0.0, &x0, &make, &spec)
+    } else {
+        history(&TwoBody::new(mu), &chief.elements, 0.0, &x0, &make, &spec)
+    }
+    .script()?;
+    h.label = format!("{}, {}", h.label, if j2 { "J2" } else { "two-body" });
+    Ok(History(Rc::new(h)))
+}
+
+fn index(i: INT) -> RhaiResult<usize> {
+    if (0..6).contains(&i) {
+        Ok(i as usize)
+    } else {
+        Err(runtime_error(format!("constant index {i} out of range: 0 is c1, 5 is c6")))
+    }
+}
+
+fn floats(xs: impl IntoIterator<Item = f64>) -> Array {
+    xs.into_iter().map(Dynamic::from_float).collect()
+}
+
+/// A CSV file name inside `dir`: relative, no `..`, `.csv` added when there is no extension.
+pub fn csv_path(dir: &Path, name: &str) -> RhaiResult<PathBuf> {
+    let bad = |why: &str| runtime_error(format!("write_csv: \"{name}\": {why}"));
+    let rel = Path::new(name);
+    if name.trim().is_empty() {
+        return Err(bad("empty name"));
+    }
+    if rel.is_absolute() || name.starts_with('/') || name.starts_with('\\') || name.contains(':') {
+        return Err(bad("absolute paths are refused; give a name inside the output folder"));
+    }
+    if rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
+        return Err(bad("`..` is refused; give a name inside the output folder"));
+    }
+    let mut file = dir.join(rel);
+    match file.extension().and_then(|e| e.to_str()) {
+        None => {
+            file.set_extension("csv");
+        }
+        Some(e) if e.eq_ignore_ascii_case("csv") => {}
+        Some(_) => return Err(bad("use a .csv name")),
+    }
+    Ok(file)
+}
+
+/// Write `text` to `path` through a temporary file and a rename (no half-written file).
+fn write_atomic(path: &Path, text: &str) -> RhaiResult<()> {
+    let err = |e: std::io::Error| runtime_error(format!("write_csv: {}: {e}", path.display()));
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(err)?;
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e)
+    })
+}
+
+const PLOT_KEYS: &[&str] = &["title", "grid", "changes", "labels", "size", "orbit_lines", "legend"];
+
+/// Names of the first colours of [`Color::cycle`], for the key in the title.
+const CYCLE_NAMES: [&str; 10] =
+    ["blue", "orange", "green", "red", "purple", "brown", "pink", "grey", "olive", "cyan"];
+
+/// B&S Fig. 10: one panel per constant, every history overlaid; time in reference orbits.
+fn plot_constants(
+    session: &Session,
+    histories: &[History],
+    file: &str,
+    map: &Map,
+) -> RhaiResult<String> {
+    let o = Options::new(map, "plot_constants", PLOT_KEYS)?;
+    let first = histories
+        .first()
+        .ok_or_else(|| runtime_error("plot_constants: no history to plot"))?
+        .0
+        .clone();
+    let (rows, cols) = match o.get("grid") {
+        None => (2, 3),
+        Some(v) => {
+            let g = vector(v, "plot_constants: option `grid`")?;
+            match g.as_slice() {
+                [r, c] if r * c == 6.0 && r.fract() == 0.0 && c.fract() == 0.0 && *r >= 1.0 => {
+                    (*r as usize, *c as usize)
+                }
+                _ => {
+                    return Err(runtime_error(
+                        "plot_constants: `grid` must be [2, 3], [3, 2], [1, 6] or [6, 1]",
+                    ))
+                }
+            }
+        }
+    };
+    let changes = o.bool_or("changes", false)?;
+    let labels: Vec<String> = match o.get("labels") {
+        None => histories.iter().map(|h| h.0.label.clone()).collect(),
+        Some(v) => {
+            let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
+                runtime_error("plot_constants: `labels` must be an array of strings")
+            })?;
+            if arr.len() != histories.len() {
+                return Err(runtime_error(format!(
+                    "plot_constants: {} labels for {} histories",
+                    arr.len(),
+                    histories.len()
+                )));
+            }
+            arr.into_iter().map(|l| l.to_string()).collect()
+        }
+    };
+    let title = o.string_or(
+        "title",
+        if changes { "Changes of the modal constants" } else { "Modal constants" },
+    )?;
+    // The key: in panel `legend` (1..6), or by default after the title (six legends
+    // would crowd the panels).
+    let legend_panel = o.number_or("legend", 0.0)?;
+    if !(0.0..=6.0).contains(&legend_panel) || legend_panel.fract() != 0.0 {
+        return Err(runtime_error(format!(
+            "plot_constants: legend = {legend_panel} must be a panel 1..6, or 0 for a key in the title"
+        )));
+    }
+    let title = if legend_panel == 0.0 && histories.len() > 1 {
+        let key: Vec<String> = labels
+            .iter()
+            .enumerate()
+            .map(|(k, l)| {
+                let style = if k == 0 { "solid" } else { "dashed" };
+                format!("{style} {}: {l}", CYCLE_NAMES[k % CYCLE_NAMES.len()])
+            })
+            .collect();
+        format!("{title} ({})", key.join("; "))
+    } else {
+        title
+    };
+    let mut grid = Grid::new(title, rows, cols);
+    if let Some(v) = o.get("size") {
+        let s = vector(v, "plot_constants: option `size`")?;
+        match s.as_slice() {
+            [w, h] if (100.0..=20000.0).contains(w) && (100.0..=20000.0).contains(h) => {
+                grid = grid.size(w.round() as u32, h.round() as u32);
+            }
+            _ => {
+                return Err(runtime_error("plot_constants: `size` must be [w, h], 100..=20000 px"))
+            }
+        }
+    }
+    let span = first.times.last().map_or(1.0, |t| (t - first.t0) / first.period);
+    for i in 0..6 {
+        let sym = if changes { format!("Δc{}", i + 1) } else { format!("c{}", i + 1) };
+        let mut fig = Figure2d::new(format!("{sym}: {}", first.names[i]))
+            .x_label("t [orbits]")
+            .y_label(format!("{sym} [km]"))
+            .legend(legend_panel as usize == i + 1);
+        for (k, h) in histories.iter().enumerate() {
+            let h = &h.0;
+            let c0 = h.constants.first().map_or(0.0, |c| c[i]);
+            let mut pts = Vec::with_capacity(h.len() + h.reinit.len());
+            for s in 0..h.len() {
+                if s > 0 && h.segment[s] != h.segment[s - 1] {
+                    pts.push([f64::NAN, f64::NAN]); // the basis changes: break the line
+                }
+                let v = h.constants[s][i] - if changes { c0 } else { 0.0 };
+                pts.push([(h.times[s] - first.t0) / first.period, v]);
+            }
+            let style = if k == 0 { LineStyle::Solid } else { LineStyle::Dashed };
+            fig = fig.series(
+                Series::new(pts).label(labels[k].clone()).style(style).color(Color::cycle(k)),
+            );
+        }
+        if o.bool_or("orbit_lines", true)? {
+            let whole = (span - 1e-9).floor().max(0.0) as usize;
+            fig = fig.vlines((1..=whole).map(|k| k as f64));
+        }
+        let mut reinit: Vec<f64> = histories.iter().flat_map(|h| h.0.reinit.clone()).collect();
+        reinit.sort_by(f64::total_cmp);
+        reinit.dedup();
+        for t in &reinit {
+            fig = fig.vline(
+                VLine::new((t - first.t0) / first.period)
+                    .style(LineStyle::Dashed)
+                    .color(Color::RED),
+            );
+        }
+        grid = grid.panel(fig);
+    }
+    let dir = session.out_dir.borrow().clone();
+    let path =
+        plot::resolve_in(&dir, file).map_err(|e| runtime_error(format!("plot_constants: {e}")))?;
+    let written =
+        plot::write_svg(&grid, path).map_err(|e| runtime_error(format!("plot_constants: {e}")))?;
+    Ok(written.display().to_string())
+}
+
+fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
+    if let Some(h) = value.clone().try_cast::<History>() {
+        return Ok(vec![h]);
+    }
+    let arr = value.clone().try_cast::<Array>().ok_or_else(|| {
+        runtime_error(format!(
+            "plot_constants: expected a ConstantsHistory or an array of them, got {}",
+            value.type_name()
+        ))
+    })?;
+    arr.into_iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let t = v.type_name();
+            v.try_cast::<History>().ok_or_else(|| {
+                runtime_error(format!("plot_constants: item {i} is a {t}, not a ConstantsHistory"))
+            })
+        })
+        .collect()
+}
+
+fn wrap_c(h: &ConstantsHistory, c: Vec6) -> ModalConstants {
+    ModalConstants { c, names: h.names, unit: "km" }
+}
+
+/// Register `osculating`, `ConstantsHistory` and `plot_constants`.
+pub fn register(engine: &mut Engine, session: &Rc<Session>) {
+    engine.register_type_with_name::<History>("ConstantsHistory");
+    reg!(engine, "osculating", ["chief: Kepler", "x0: Vec", "options: map", "ConstantsHistory"],
+        "B&S Eq. 29-33, 47-51 (Fig. 10): modal constants c(t) of the relative state x0 (LVLH at the epoch) in the chief's modes, with the chief's J2 (or `j2: true/false`).
+/// Options: model: \"linear\" (Eq. 30 with the J2 chief, default), \"nonlinear\" (Eq. 29), \"first_order\" (Eq. 50),
+///   \"stm\" (linear STM about the true chief, mapped), \"truth\" (chief and deputy propagated, c = Psi^-1 x);
+///   orbits (1; unperturbed periods), points (400), modes (\"spherical\" or \"cartesian\"), normalize (true, Eq. 26),
+///   reinit: [t, ...] or reinit_every: k orbits (new modes from the osculating true chief, c mapped across), tol (1e-12; truth 1e-13).",
+        |c: &mut KeplerChief, x0: Dynamic, options: Map| osculating(c, &x0, &options));
+    reg!(
+        engine,
+        "osculating",
+        ["chief: Kepler", "x0: Vec", "ConstantsHistory"],
+        "Eq. 30 with the chief's J2 over one orbit, 400 samples (see the form with options).",
+        |c: &mut KeplerChief, x0: Dynamic| osculating(c, &x0, &Map::new())
+    );
+
+    getter!(engine, "ConstantsHistory", "t", "array", "Sample times, s.", |h: &mut History| Ok(
+        floats(h.0.times.iter().copied())
+    ));
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "orbits",
+        "array",
+        "Sample times in reference orbits (t - t0) / T.",
+        |h: &mut History| Ok(floats(h.0.times.iter().map(|t| (t - h.0.t0) / h.0.period)))
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "c",
+        "array",
+        "c at every sample (ModalConstants, c[0] is c1).",
+        |h: &mut History| Ok(h
+            .0
+            .constants
+            .iter()
+            .map(|c| Dynamic::from(wrap_c(&h.0, *c)))
+            .collect::<Array>())
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "first",
+        "ModalConstants",
+        "c at the first sample.",
+        |h: &mut History| Ok(wrap_c(
+            &h.0,
+            h.0.constants.first().copied().unwrap_or_else(Vec6::zeros)
+        ))
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "last",
+        "ModalConstants",
+        "c at the last sample.",
+        |h: &mut History| Ok(wrap_c(
+            &h.0,
+            h.0.constants.last().copied().unwrap_or_else(Vec6::zeros)
+        ))
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "model",
+        "string",
+        "The model: linear, nonlinear, first_order, stm, truth (\"difference\" for h1 - h2).",
+        |h: &mut History| Ok(h.0.model.map_or("difference", |m| m.name()).to_string())
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "label",
+        "string",
+        "What the history is (equation, gravity).",
+        |h: &mut History| Ok(h.0.label.clone())
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "period",
+        "float",
+        "Reference (unperturbed) period, s.",
+        |h: &mut History| Ok(h.0.period)
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "reinit",
+        "array",
+        "Re-initialisation times, s.",
+        |h: &mut History| Ok(floats(h.0.reinit.iter().copied()))
+    );
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "states",
+        "array",
+        "The relative state x = Psi c (Vec, LVLH) at every sample.",
+        |h: &mut History| Ok(h
+            .0
+            .states
+            .iter()
+            .map(|x| Dynamic::from(super::vecmat::Vector::from_slice(x.as_slice())))
+            .collect::<Array>())
+    );
+    reg!(
+        engine,
+        "len",
+        ["h: ConstantsHistory", "int"],
+        "Number of samples.",
+        |h: &mut History| Ok(h.0.len() as INT)
+    );
+    reg!(
+        engine,
+        "values",
+        ["h: ConstantsHistory", "i: int", "array"],
+        "c_i at every sample (i 0-based: 0 is c1).",
+        |h: &mut History, i: INT| Ok(floats(h.0.values(index(i)?).script()?))
+    );
+    reg!(
+        engine,
+        "changes",
+        ["h: ConstantsHistory", "i: int", "array"],
+        "c_i(t) - c_i(t0) at every sample (i 0-based).",
+        |h: &mut History, i: INT| Ok(floats(h.0.changes(index(i)?).script()?))
+    );
+    reg!(
+        engine,
+        "ranges",
+        ["h: ConstantsHistory", "array"],
+        "Range (max - min) of each constant over each reference orbit: one array of 6 per orbit.",
+        |h: &mut History| Ok(h
+            .0
+            .per_orbit_ranges()
+            .iter()
+            .map(|r| Dynamic::from(floats(r.iter().copied())))
+            .collect::<Array>())
+    );
+    reg!(engine, "correlation", ["h: ConstantsHistory", "i: int", "j: int", "float"], "Pearson correlation of the changes of c_i and c_j (0-based; Fig. 10: c5, c6 are indices 4, 5).",
+        |h: &mut History, i: INT, j: INT| h.0.correlation(index(i)?, index(j)?).script());
+    reg!(
+        engine,
+        "increment_correlation",
+        ["h: ConstantsHistory", "i: int", "j: int", "float"],
+        "Pearson correlation of the sample-to-sample increments of c_i and c_j.",
+        |h: &mut History, i: INT, j: INT| h.0.increment_correlation(index(i)?, index(j)?).script()
+    );
+    reg!(
+        engine,
+        "max_abs",
+        ["h: ConstantsHistory", "array"],
+        "Largest |c_i| over the samples, per constant (for differences h1 - h2).",
+        |h: &mut History| Ok(floats(h.0.max_abs().iter().copied()))
+    );
+    reg!(
+        engine,
+        "max_abs_change",
+        ["h: ConstantsHistory", "array"],
+        "Largest |c_i(t) - c_i(t0)|, per constant.",
+        |h: &mut History| Ok(floats(h.0.max_abs_change().iter().copied()))
+    );
+    reg!(
+        engine,
+        "to_csv",
+        ["h: ConstantsHistory", "string"],
+        "CSV text: t,c1..c6,x,y,z,xdot,ydot,zdot,segment.",
+        |h: &mut History| Ok(h.0.to_csv())
+    );
+    let s = session.clone();
+    reg!(
+        engine,
+        "write_csv",
+        ["h: ConstantsHistory", "file: string", "string"],
+        "Write the CSV into the output folder (`.csv` added if missing); returns the path.",
+        |h: &mut History, file: &str| {
+            let path = csv_path(&s.out_dir.borrow(), file)?;
+            write_atomic(&path, &h.0.to_csv())?;
+            Ok(path.display().to_string())
+        }
+    );
+    // h1 - h2: sample by sample; h - c: a constant vector (ModalConstants, Vec or array)
+    // subtracted from every sample, e.g. `h - h.first` for the changes.
+    engine.register_fn("-", |a: &mut History, b: Dynamic| -> RhaiResult<History> {
+        if let Some(b) = b.clone().try_cast::<History>() {
+            return Ok(History(Rc::new(a.0.difference(&b.0).script()?)));
+        }
+        let c = six(&b, "ConstantsHistory - c")?;
+        let h = &a.0;
+        Ok(History(Rc::new(ConstantsHistory {
+            model: None,
+            label: format!("[{}] - c", h.label),
+            constants: h.constants.iter().map(|x| x - c).collect(),
+            ..(**h).clone()
+        })))
+    });
+    reg!(
+        engine,
+        "to_string",
+        ["h: ConstantsHistory", "string"],
+        "Readable summary.",
+        |h: &mut History| Ok(h.to_string())
+    );
+    reg!(
+        engine,
+        "to_debug",
+        ["h: ConstantsHistory", "string"],
+        "Readable summary.",
+        |h: &mut History| Ok(h.to_string())
+    );
+
+    let s = session.clone();
+    reg!(engine, "plot_constants", ["histories: ConstantsHistory|array", "file: string", "options: map", "string"],
+        "B&S Fig. 10: one panel per modal constant (2 x 3 grid), each history overlaid, time in reference orbits; returns the SVG path.
+/// Options: title, grid ([2, 3] or [3, 2]), changes (plot c_i - c_i(t0)), labels (one per history), size [w, h], orbit_lines (true),
+///   legend (0: a key after the title, default; k = 1..6: a legend in panel k). Lines break at re-initialisations (red dashed).",
+        |histories: Dynamic, file: &str, options: Map| plot_constants(&s, &histories_of(&histories)?, file, &options));
+    let s = session.clone();
+    reg!(
+        engine,
+        "plot_constants",
+        ["histories: ConstantsHistory|array", "file: string", "string"],
+        "B&S Fig. 10 with the default options.",
+        |histories: Dynamic, file: &str| plot_constants(
+            &s,
+            &histories_of(&histories)?,
+            file,
+            &Map::new()
+        )
+    );
+}
