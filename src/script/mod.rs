@@ -13,6 +13,7 @@
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51, Fig. 10), `plot_constants`, CSV |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
+//! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -59,6 +60,7 @@ pub mod kepler;
 pub mod modes;
 pub mod perturb;
 pub mod plot;
+pub mod plot_modes;
 pub mod resolver;
 pub mod units;
 pub mod vecmat;
