@@ -216,3 +216,50 @@ fn reinitialisation_maps_c_across_and_stops_the_growth() {
     assert!(p[2][4] > 5.0 * p[0][4]);
     assert!(r.iter().all(|o| o[4] < 1.05 * r[0][4]));
 }
+
+mod bindings {
+    use relmo::script::{Relmo, Settings};
+    use rhai::Scope;
+
+    const SETUP: &str = "let chief = kepler(#{ a: 8600, e: 0.2, i: deg(25), argp: deg(270.001), f: deg(90), j2: true });
+        let x0 = chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) });";
+
+    fn eval(code: &str) -> Result<String, String> {
+        let r = Relmo::new(Settings { out_dir: std::env::temp_dir(), ..Settings::default() });
+        r.eval("<t>", &mut Scope::new(), &format!("{SETUP} {code}"))
+            .map(|v| r.show(&v))
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn osculating_history_from_a_script() {
+        let corr =
+            eval("chief.osculating(x0, #{ orbits: 3, points: 300 }).correlation(4, 5)").unwrap();
+        assert!(corr.parse::<f64>().unwrap() < -0.95, "{corr}");
+        let csv = eval("chief.osculating(x0, #{ points: 3 }).to_csv()").unwrap();
+        assert!(csv.contains("t,c1,c2,c3,c4,c5,c6,x,y,z,xdot,ydot,zdot,segment"), "{csv}");
+        assert_eq!(csv.lines().count(), 5, "{csv}");
+        let n = eval(
+            "let h = chief.osculating(x0, #{ reinit_every: 0.5, points: 11 }); h.reinit.len()",
+        );
+        assert_eq!(n.unwrap(), "1");
+    }
+
+    #[test]
+    fn bad_options_are_refused_with_the_reason() {
+        let e = eval("chief.osculating(x0, #{ orbit: 3 })").unwrap_err();
+        assert!(e.contains("unknown option `orbit`") && e.contains("<t>:"), "{e}");
+        let e = eval("chief.osculating(x0, #{ model: \"exact\" })").unwrap_err();
+        assert!(e.contains("unknown model \"exact\"") && e.contains("truth"), "{e}");
+        let e = eval("chief.osculating(x0, #{ modes: \"cw\" })").unwrap_err();
+        assert!(e.contains("spherical, cartesian"), "{e}");
+        let e = eval("chief.osculating(x0, #{ reinit: [1e9] })").unwrap_err();
+        assert!(e.contains("re-initialisation time"), "{e}");
+        let e = eval("chief.osculating(x0).write_csv(\"../x.csv\")").unwrap_err();
+        assert!(e.contains("`..` is refused"), "{e}");
+        let e =
+            eval("chief.osculating(x0, #{ points: 10 }) - chief.osculating(x0, #{ points: 11 })")
+                .unwrap_err();
+        assert!(e.contains("same sample times"), "{e}");
+    }
+}
