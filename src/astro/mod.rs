@@ -12,6 +12,7 @@
 //! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
 //! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
 //! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
+//! | [`perturb`] | modal constants as osculating states: variation of parameters (J2), first-order expansion |
 
 pub mod constants;
 pub mod control;
@@ -24,6 +25,7 @@ pub mod integrate;
 pub mod kepler;
 pub mod modes;
 pub mod periodic;
+pub mod perturb;
 
 pub use error::{Error, Result};
 

@@ -13,6 +13,7 @@
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
 //! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, Floquet `orbit.modes()` |
+//! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51, Fig. 10), `plot_constants`, CSV |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
 //! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
@@ -60,6 +61,7 @@ pub mod errors;
 pub mod kepler;
 pub mod modes;
 pub mod periodic;
+pub mod perturb;
 pub mod plan;
 pub mod plot;
 pub mod plot_modes;
