@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
 pub mod astro;
+pub mod output;
 pub mod plot;
 pub mod script;

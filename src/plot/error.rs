@@ -76,7 +76,7 @@ pub enum PlotError {
         /// The path given.
         path: String,
         /// Why it is refused.
-        why: &'static str,
+        why: String,
     },
     /// Creating the folder or writing the file failed.
     #[error("cannot write {}: {source}", path.display())]

@@ -37,9 +37,7 @@ pub use model::{
 };
 
 use plotters::prelude::*;
-use std::io::Write;
-use std::path::{Component, Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::{Path, PathBuf};
 
 /// Anything that renders to an SVG document.
 pub trait Render {
@@ -94,59 +92,23 @@ fn svg_string(
 /// demand. Returns the path written.
 pub fn write_svg(figure: &impl Render, path: impl AsRef<Path>) -> Result<PathBuf, PlotError> {
     let path = path.as_ref();
-    let name = path.file_name().ok_or_else(|| PlotError::BadPath {
-        path: path.display().to_string(),
-        why: "no file name",
-    })?;
-    let svg = figure.render_svg()?;
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)
-        .map_err(|source| PlotError::Io { path: dir.to_path_buf(), source })?;
-
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let tmp = dir.join(format!(
-        ".{}.{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let written = std::fs::File::create(&tmp)
-        .and_then(|mut f| {
-            f.write_all(svg.as_bytes())?;
-            f.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&tmp, path));
-    if let Err(source) = written {
-        // Best effort: the temporary file may not exist if creating it failed.
-        let _ = std::fs::remove_file(&tmp);
-        return Err(PlotError::Io { path: path.to_path_buf(), source });
+    if path.file_name().is_none() {
+        return Err(PlotError::BadPath {
+            path: path.display().to_string(),
+            why: "no file name".into(),
+        });
     }
+    let svg = figure.render_svg()?;
+    crate::output::write_atomic(path, svg.as_bytes())
+        .map_err(|source| PlotError::Io { path: path.to_path_buf(), source })?;
     Ok(path.to_path_buf())
 }
 
 /// Resolve a plot file name inside `dir`: a plain relative name (sub-folders allowed, no
 /// absolute paths, no `..`), ending in `.svg` (added when there is no extension).
 pub fn resolve_in(dir: &Path, name: &str) -> Result<PathBuf, PlotError> {
-    let bad = |why| PlotError::BadPath { path: name.to_string(), why };
-    let rel = Path::new(name);
-    if name.trim().is_empty() {
-        return Err(bad("empty name"));
-    }
-    if rel.is_absolute() || name.starts_with('/') || name.starts_with('\\') || name.contains(':') {
-        return Err(bad("absolute paths are refused; give a name inside the output folder"));
-    }
-    if rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
-        return Err(bad("`..` is refused; give a name inside the output folder"));
-    }
-    let mut file = dir.join(rel);
-    match file.extension().and_then(|e| e.to_str()) {
-        None => {
-            file.set_extension("svg");
-        }
-        Some(e) if e.eq_ignore_ascii_case("svg") => {}
-        Some(_) => return Err(bad("plots are SVG files: use a .svg name")),
-    }
-    Ok(file)
+    crate::output::resolve(dir, name, "svg")
+        .map_err(|why| PlotError::BadPath { path: name.to_string(), why })
 }
 
 /// Refuse an empty or all-non-finite series (see the module doc for the policy).

@@ -26,7 +26,7 @@ use crate::astro::{Result, Vec6};
 use crate::plot::{self, Color, Figure2d, Grid, LineStyle, Series, VLine};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 /// The script type `ConstantsHistory`: c(t) of one model, shared cheaply between variables.
@@ -160,39 +160,14 @@ fn floats(xs: impl IntoIterator<Item = f64>) -> Array {
 
 /// A CSV file name inside `dir`: relative, no `..`, `.csv` added when there is no extension.
 pub fn csv_path(dir: &Path, name: &str) -> RhaiResult<PathBuf> {
-    let bad = |why: &str| runtime_error(format!("write_csv: \"{name}\": {why}"));
-    let rel = Path::new(name);
-    if name.trim().is_empty() {
-        return Err(bad("empty name"));
-    }
-    if rel.is_absolute() || name.starts_with('/') || name.starts_with('\\') || name.contains(':') {
-        return Err(bad("absolute paths are refused; give a name inside the output folder"));
-    }
-    if rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
-        return Err(bad("`..` is refused; give a name inside the output folder"));
-    }
-    let mut file = dir.join(rel);
-    match file.extension().and_then(|e| e.to_str()) {
-        None => {
-            file.set_extension("csv");
-        }
-        Some(e) if e.eq_ignore_ascii_case("csv") => {}
-        Some(_) => return Err(bad("use a .csv name")),
-    }
-    Ok(file)
+    crate::output::resolve(dir, name, "csv")
+        .map_err(|why| runtime_error(format!("write_csv: \"{name}\": {why}")))
 }
 
 /// Write `text` to `path` through a temporary file and a rename (no half-written file).
 fn write_atomic(path: &Path, text: &str) -> RhaiResult<()> {
-    let err = |e: std::io::Error| runtime_error(format!("write_csv: {}: {e}", path.display()));
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(err)?;
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        err(e)
-    })
+    crate::output::write_atomic(path, text.as_bytes())
+        .map_err(|e| runtime_error(format!("write_csv: {}: {e}", path.display())))
 }
 
 const PLOT_KEYS: &[&str] = &["title", "grid", "changes", "labels", "size", "orbit_lines", "legend"];

@@ -24,8 +24,6 @@ use crate::astro::{Mat3, Mat6, Vec3, Vec6};
 use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
-use std::io::Write as _;
-use std::path::{Component, Path, PathBuf};
 use std::rc::Rc;
 
 /// The script type `ManeuverPlan`.
@@ -172,44 +170,10 @@ fn mat3_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat3> {
 /// A plain relative file name inside the output folder with the extension `ext`, written
 /// atomically (temporary file in the same folder, then rename).
 fn write_output(session: &Session, name: &str, ext: &str, text: &str) -> RhaiResult<String> {
-    let rel = Path::new(name);
-    if name.trim().is_empty()
-        || rel.is_absolute()
-        || name.contains(':')
-        || rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
-    {
-        return Err(runtime_error(format!(
-            "`{name}`: give a plain relative name inside the output folder (no absolute path, no `..`)"
-        )));
-    }
-    let mut path: PathBuf = session.out_dir.borrow().join(rel);
-    match path.extension().and_then(|e| e.to_str()) {
-        None => {
-            path.set_extension(ext);
-        }
-        Some(e) if e.eq_ignore_ascii_case(ext) => {}
-        Some(e) => {
-            return Err(runtime_error(format!("`{name}`: expected a .{ext} file, got .{e}")))
-        }
-    }
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let io = |e: std::io::Error| runtime_error(format!("cannot write {}: {e}", path.display()));
-    std::fs::create_dir_all(&dir).map_err(io)?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
-        std::process::id()
-    ));
-    let written = std::fs::File::create(&tmp)
-        .and_then(|mut f| {
-            f.write_all(text.as_bytes())?;
-            f.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&tmp, &path));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e));
-    }
+    let path = crate::output::resolve(&session.out_dir.borrow(), name, ext)
+        .map_err(|why| runtime_error(format!("`{name}`: {why}")))?;
+    crate::output::write_atomic(&path, text.as_bytes())
+        .map_err(|e| runtime_error(format!("cannot write {}: {e}", path.display())))?;
     Ok(path.display().to_string())
 }
 
