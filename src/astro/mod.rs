@@ -9,6 +9,7 @@
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
 //! | [`elements`] | relative element sets (orbit-element differences) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
+//! | [`shooting`] | two-impulse single shooting in geometric relative elements (E&B) |
 
 pub mod constants;
 pub mod dynamics;
@@ -18,6 +19,7 @@ pub mod frames;
 pub mod integrate;
 pub mod kepler;
 pub mod modes;
+pub mod shooting;
 
 pub use error::{Error, Result};
 
