@@ -7,18 +7,22 @@
 //! | [`kepler`] | Keplerian elements <-> inertial state, anomalies, period |
 //! | [`frames`] | LVLH (Hill) frames of a Keplerian chief and of a CR3BP target about P2 |
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
-//! | [`elements`] | relative element sets (orbit-element differences) |
+//! | [`elements`] | relative element sets (orbit-element differences, E&B geometric elements) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
+//! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
+//! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
 //! | [`shooting`] | two-impulse single shooting in geometric relative elements (E&B) |
 
 pub mod constants;
 pub mod dynamics;
 pub mod elements;
 pub mod error;
+pub mod floquet;
 pub mod frames;
 pub mod integrate;
 pub mod kepler;
 pub mod modes;
+pub mod periodic;
 pub mod shooting;
 
 pub use error::{Error, Result};
