@@ -1,115 +1,49 @@
 //! Elliott & Bosanac geometric relative elements and single-shooting transfers: round trips,
 //! sign checks, element rates along linear quasi-periodic motion, Jacobians, Examples 1 and 2.
 
-use nalgebra::{Complex, SMatrix};
-use relmo::astro::dynamics::cr3bp::{Cr3bp, Cr3bpModel};
+use nalgebra::Complex;
+use relmo::astro::dynamics::cr3bp::Cr3bpModel;
 use relmo::astro::dynamics::cr3bp_relative::Cr3bpRelative;
 use relmo::astro::elements::geometric::{
-    CVec6, ElementSet, GeometricElements, ModeChoice, Nonsingular,
+    Axis, ElementSet, GeometricElements, ModeChoice, Nonsingular,
 };
-use relmo::astro::integrate::{propagate_stm, Options};
+use relmo::astro::integrate::Options;
+use relmo::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
+use relmo::astro::periodic::PeriodicOrbit;
 use relmo::astro::{Mat6, Vec6};
+use std::sync::OnceLock;
 
 // ---------------------------------------------------------------------------------------------
-// Test-only orbit helpers (to be replaced by the floquet branch's corrector and eigen-solver).
+// The example orbits from the periodic-orbit families (built once per test binary).
 
 fn model() -> Cr3bpModel {
     Cr3bpModel::by_name("earth-moon").unwrap()
 }
 
-/// Fixed-period symmetric correction: x0 = (x, 0, z, 0, vy, 0), y = vx = vz = 0 at T/2.
-fn correct(cr3bp: &Cr3bp, mut x0: Vec6, period: f64, planar: bool) -> Vec6 {
-    let opts = Options::default();
-    for _ in 0..50 {
-        let tr = propagate_stm(cr3bp, 0.0, x0, 0.5 * period, &opts).unwrap();
-        let (xf, phi) = (tr.final_state(), tr.final_stm());
-        if planar {
-            let f = nalgebra::Vector2::new(xf[1], xf[3]);
-            if f.norm() < 1e-13 {
-                return x0;
-            }
-            let j = nalgebra::Matrix2::new(phi[(1, 0)], phi[(1, 4)], phi[(3, 0)], phi[(3, 4)]);
-            let d = j.lu().solve(&f).unwrap();
-            x0[0] -= d[0];
-            x0[4] -= d[1];
-        } else {
-            let f = nalgebra::Vector3::new(xf[1], xf[3], xf[5]);
-            if f.norm() < 1e-13 {
-                return x0;
-            }
-            let j = nalgebra::Matrix3::from_fn(|r, c| phi[([1, 3, 5][r], [0, 2, 4][c])]);
-            let d = j.lu().solve(&f).unwrap();
-            x0[0] -= d[0];
-            x0[2] -= d[1];
-            x0[4] -= d[2];
-        }
-    }
-    panic!("test corrector did not converge for T = {period}");
+fn halo_family() -> &'static Family {
+    static F: OnceLock<Family> = OnceLock::new();
+    F.get_or_init(|| {
+        Family::halo(model(), 2, Branch::South, &FamilyOptions::default(), |_, _| {}).unwrap()
+    })
 }
 
-/// The southern L2 halo of period `days` by natural-parameter continuation in the period,
-/// epoch at apolune: from the stable L2 halo of REPRO.md (mirrored to the south) for periods
-/// above 9 d, from the 9:2 NRHO (T = 6.56 d) below.
-fn southern_halo(days: f64) -> (Vec6, f64) {
-    let m = model();
-    let (mut x, mut t) = if days > 9.0 {
-        (
-            Vec6::new(1.070065584137696, 0.0, -0.201560570477268, 0.0, -0.186035812031924, 0.0),
-            2.188611244561926,
-        )
-    } else {
-        let x = Vec6::new(1.0213, 0.0, -0.1816, 0.0, -0.1018, 0.0);
-        let t = 1.5111;
-        (correct(&m.dynamics, x, t, false), t)
-    };
-    let goal = m.days_to_tu(days);
-    let steps = ((goal - t).abs() / 0.01).ceil().max(1.0) as usize;
-    let dt = (goal - t) / steps as f64;
-    let mut prev: Option<Vec6> = None;
-    for _ in 0..steps {
-        t += dt;
-        // Secant predictor from the last two members.
-        let guess = prev.map_or(x, |p| 2.0 * x - p);
-        prev = Some(x);
-        x = correct(&m.dynamics, guess, t, false);
-    }
-    assert!(x[2] < -0.01, "not a southern halo: {x:?}");
-    (x, t)
+fn dro_family() -> &'static Family {
+    static F: OnceLock<Family> = OnceLock::new();
+    F.get_or_init(|| Family::dro(model(), &FamilyOptions::default(), |_, _| {}).unwrap())
 }
 
-/// The DRO of period `days`, epoch on the x axis between L1 and the Moon with ydot > 0.
-fn dro(days: f64) -> (Vec6, f64) {
-    let m = model();
-    let goal = m.days_to_tu(days);
-    let x = correct(&m.dynamics, Vec6::new(0.906, 0.0, 0.0, 0.0, 0.467, 0.0), goal, true);
-    (x, goal)
+/// The southern L2 halo of period `days` (epoch at apolune).
+fn southern_halo(days: f64) -> PeriodicOrbit {
+    halo_family().select(&Selector::Period(model().days_to_tu(days)), None).unwrap()
 }
 
-/// Test-only eigenpairs: nalgebra Schur eigenvalues, inverse iteration in complex arithmetic.
-fn eigenpairs(m: &Mat6) -> Vec<(Complex<f64>, CVec6)> {
-    type CMat6 = SMatrix<Complex<f64>, 6, 6>;
-    let ev = m.complex_eigenvalues();
-    let mc: CMat6 = m.map(|x| Complex::new(x, 0.0));
-    ev.iter()
-        .map(|&l| {
-            let shift = l + Complex::new(1e-10, 0.7e-10);
-            let lu = (mc - CMat6::identity() * shift).lu();
-            let mut v = CVec6::from_fn(|i, _| Complex::new(1.0 + 0.1 * i as f64, 0.05 * i as f64));
-            for _ in 0..4 {
-                let w = lu.solve(&v).unwrap();
-                v = w.unscale(w.norm());
-            }
-            (l, v)
-        })
-        .collect()
+/// The DRO of period `days` (epoch on the x axis between L1 and the Moon, ydot > 0).
+fn dro(days: f64) -> PeriodicOrbit {
+    dro_family().select(&Selector::Period(model().days_to_tu(days)), None).unwrap()
 }
 
-fn elements_of(x0: Vec6, period: f64, choice: ModeChoice) -> GeometricElements {
-    let rel = Cr3bpRelative::new(model().mu()).unwrap();
-    let stm =
-        GeometricElements::one_period(&rel, &x0, period, &Options::with_tol(1e-13, 1e-13)).unwrap();
-    let pairs = eigenpairs(&stm.final_stm());
-    GeometricElements::from_eigenpairs(rel, period, stm, &pairs, choice).unwrap()
+fn elements_of(orbit: &PeriodicOrbit, choice: ModeChoice) -> GeometricElements {
+    GeometricElements::new(orbit, choice).unwrap()
 }
 
 fn km(x: f64) -> f64 {
@@ -148,13 +82,10 @@ fn example2(period: f64) -> ShootingProblem {
 /// The three example orbits of E&B with their element sets (NRHO 6.1 d, L2 southern halo
 /// 14.47 d, DRO 4.77 d with its in-plane mode).
 fn orbits() -> Vec<(&'static str, GeometricElements)> {
-    let (n, tn) = southern_halo(6.1);
-    let (h, th) = southern_halo(14.47);
-    let (d, td) = dro(4.77);
     vec![
-        ("nrho", elements_of(n, tn, ModeChoice::Default)),
-        ("halo", elements_of(h, th, ModeChoice::Default)),
-        ("dro", elements_of(d, td, ModeChoice::InPlane)),
+        ("nrho", elements_of(&southern_halo(6.1), ModeChoice::Default)),
+        ("halo", elements_of(&southern_halo(14.47), ModeChoice::Default)),
+        ("dro", elements_of(&dro(4.77), ModeChoice::InPlane)),
     ]
 }
 
@@ -162,6 +93,7 @@ fn orbits() -> Vec<(&'static str, GeometricElements)> {
 fn elements_and_states_round_trip() {
     // Tolerance 1e-12 relative: the maps are a 3x3 solve and a polar change of variables on
     // the same propagated eigenvector both ways, so only round-off remains.
+    let mut worst = 0.0_f64;
     for (name, ge) in orbits() {
         let t_period = ge.period();
         for (k, frac) in [0.0, 0.13, 0.5, 0.77, 1.0, 1.6, -0.3].iter().enumerate() {
@@ -179,6 +111,7 @@ fn elements_and_states_round_trip() {
             let back = ge.state(&el, t).unwrap();
             let err = (back - q).norm() / q.norm();
             assert!(err < 1e-12, "{name} t = {t}: state round trip {err:e}");
+            worst = worst.max(err);
             let el2 = ElementSet {
                 h: 0.3 * s,
                 eps: 12.0 * s,
@@ -197,11 +130,13 @@ fn elements_and_states_round_trip() {
             let scale = Vec6::new(el2.eps, el2.eps, 1.0, el2.eps, el2.eps, 1.0);
             let rel = d.component_div(&scale).amax();
             assert!(rel < 1e-12, "{name} t = {t}: element round trip {rel:e}");
+            worst = worst.max(rel);
             let w = ge.nonsingular(&q2, t).unwrap();
             let back3 = ge.state_from_nonsingular(&w, t).unwrap();
             assert!((back3 - q2).norm() / q2.norm() < 1e-12, "{name}: non-singular");
         }
     }
+    println!("largest round-trip error {worst:e}");
 }
 
 #[test]
@@ -224,11 +159,11 @@ fn normalised_eigenvector_satisfies_the_sign_checks() {
         let c = ge.sign_checks();
         // First check: n-hat . o_h >= 0 (decided by o_h for all three orbits).
         assert!(n.z > 0.0, "{name}: n . o_h = {}", n.z);
-        assert_eq!(c.normal_axis, relmo::astro::elements::geometric::Axis::CrossTrack);
+        assert_eq!(c.normal_axis, Axis::CrossTrack);
         // Second check: a . o_theta >= 0, or at round-off the radial component decides.
         match c.semi_major_axis {
-            relmo::astro::elements::geometric::Axis::AlongTrack => assert!(rr.y > 0.0),
-            relmo::astro::elements::geometric::Axis::Radial => {
+            Axis::AlongTrack => assert!(rr.y > 0.0),
+            Axis::Radial => {
                 assert!(rr.y.abs() < 1e-9 && rr.x > 0.0, "{name}: {rr:?}")
             }
             _ => panic!("{name}: unexpected axis"),
@@ -236,7 +171,7 @@ fn normalised_eigenvector_satisfies_the_sign_checks() {
         if name == "nrho" {
             // REPRO.md: at the NRHO apolune a . o_theta is round-off (~1e-11).
             assert!(c.axis_dot_along_track.abs() < 1e-9);
-            assert_eq!(c.semi_major_axis, relmo::astro::elements::geometric::Axis::Radial);
+            assert_eq!(c.semi_major_axis, Axis::Radial);
         }
     }
 }
@@ -300,8 +235,7 @@ fn rates_vanish_along_linear_quasi_periodic_motion() {
 
 #[test]
 fn zero_eps_is_an_error_pointing_to_the_nonsingular_set() {
-    let (d, td) = dro(4.77);
-    let ge = elements_of(d, td, ModeChoice::InPlane);
+    let ge = elements_of(&dro(4.77), ModeChoice::InPlane);
     let err = ge.elements(&Vec6::zeros(), 0.3).unwrap_err().to_string();
     assert!(err.contains("non-singular"), "{err}");
     let w = ge.nonsingular(&Vec6::zeros(), 0.3).unwrap();
@@ -314,18 +248,18 @@ fn analytic_and_finite_difference_jacobians_agree() {
     // constraints. Smaller steps are limited by round-off: Eq. 16 differences two O(1)
     // gravity terms, so q carries ~1e-16 LU of absolute noise whatever its size (with 1e-6
     // the agreement is ~1e-6). Budget 1e-6 relative (Frobenius).
-    let (h, th) = southern_halo(14.47);
-    let ge = elements_of(h, th, ModeChoice::Default);
-    let p = example1(th);
+    let h = southern_halo(14.47);
+    let ge = elements_of(&h, ModeChoice::Default);
+    let p = example1(h.period);
     for v in [p.guess.clone(), vec![1e-5, -1e-4, 0.02]] {
         let (a, fd) = shooting::jacobians(&ge, &p, &v, 1e-4).unwrap();
         let rel = (&a - &fd).norm() / a.norm();
         println!("ex1 jacobian rel diff {rel:e}");
         assert!(rel < 1e-6, "ex1: {rel:e}\n{a}\n{fd}");
     }
-    let (d, td) = dro(4.77);
-    let ge = elements_of(d, td, ModeChoice::InPlane);
-    let p = example2(td);
+    let d = dro(4.77);
+    let ge = elements_of(&d, ModeChoice::InPlane);
+    let p = example2(d.period);
     let (a, fd) = shooting::jacobians(&ge, &p, &[1e-6, 2e-4, -3e-5], 1e-4).unwrap();
     let rel = (&a - &fd).norm() / a.norm();
     println!("ex2 jacobian rel diff {rel:e}");
@@ -346,10 +280,10 @@ fn example1_halo_reconfiguration_costs_0_289_mps() {
     // REPRO.md: periods 14.45-14.49 d give all three printed numbers (here 14.49 d gives a total
     // of 0.28841, printed 0.288: the range is 14.45-14.48 d); 14.40 d gives 0.141.
     for days in [14.45, 14.47, 14.48] {
-        let (h, th) = southern_halo(days);
-        let ge = elements_of(h, th, ModeChoice::Default);
+        let h = southern_halo(days);
+        let ge = elements_of(&h, ModeChoice::Default);
         for jm in [JacobianMethod::default(), JacobianMethod::Stm] {
-            let mut p = example1(th);
+            let mut p = example1(h.period);
             p.jacobian = jm;
             let tr = shooting::shoot(&ge, &p).unwrap();
             let (d1, d2) = (tr.burns[0].dv.norm(), tr.burns[1].dv.norm());
@@ -376,10 +310,10 @@ fn example1_halo_reconfiguration_costs_0_289_mps() {
 fn example2_dro_deployment_costs_0_190_mps() {
     // REPRO.md: 4.765-4.775 d give the printed numbers (4.80 d gives 0.188 total).
     for days in [4.765, 4.77, 4.775] {
-        let (d, td) = dro(days);
-        let ge = elements_of(d, td, ModeChoice::InPlane);
+        let d = dro(days);
+        let ge = elements_of(&d, ModeChoice::InPlane);
         for jm in [JacobianMethod::default(), JacobianMethod::Stm] {
-            let mut p = example2(td);
+            let mut p = example2(d.period);
             p.jacobian = jm;
             let tr = shooting::shoot(&ge, &p).unwrap();
             let (d1, d2) = (tr.burns[0].dv.norm(), tr.burns[1].dv.norm());
@@ -399,8 +333,9 @@ fn example2_dro_deployment_costs_0_190_mps() {
 
 #[test]
 fn non_convergence_reports_the_history() {
-    let (h, th) = southern_halo(14.47);
-    let ge = elements_of(h, th, ModeChoice::Default);
+    let h = southern_halo(14.47);
+    let ge = elements_of(&h, ModeChoice::Default);
+    let th = h.period;
     let mut p = example1(th);
     p.max_iterations = 1;
     let err = shooting::shoot(&ge, &p).unwrap_err();
@@ -416,7 +351,7 @@ fn non_convergence_reports_the_history() {
 
 #[test]
 fn relative_jacobian_matches_finite_differences() {
-    let (h, _) = southern_halo(14.47);
+    let h = southern_halo(14.47).state0;
     let rel = Cr3bpRelative::new(model().mu()).unwrap();
     let q = Vec6::new(km(20.0), km(-5.0), km(3.0), 1e-4, 2e-4, -1e-4);
     let a = shooting::relative_jacobian(&rel, &h, &q);
@@ -433,4 +368,32 @@ fn relative_jacobian_matches_finite_differences() {
     }
     let rel_err = (a - fd).norm() / a.norm();
     assert!(rel_err < 1e-7, "{rel_err:e}");
+}
+
+#[test]
+fn mode_choice_and_errors() {
+    // The DRO has two oscillatory modes; the out-of-plane one has a degenerate center plane
+    // (r_r and r_i both along o_h): a clear error.
+    let d = dro(4.77);
+    let ge = elements_of(&d, ModeChoice::Default);
+    assert_eq!(ge.modes().len(), 2);
+    assert!(ge.mode().is_in_plane());
+    let err = GeometricElements::new(&d, ModeChoice::OutOfPlane).unwrap_err().to_string();
+    assert!(err.contains("collinear"), "{err}");
+    // The 14.47 d halo has one oscillatory mode (and an unstable pair).
+    let h = southern_halo(14.47);
+    let ge = elements_of(&h, ModeChoice::Default);
+    assert_eq!(ge.modes().len(), 1);
+    let m = ge.mode().multiplier;
+    assert!((m.norm() - 1.0).abs() < 1e-9);
+    // An orbit without an oscillatory mode: the unstable halo near the bifurcation (14.8 d)
+    // has only real non-trivial multipliers? If not, a custom check with a bare monodromy.
+    let rel = Cr3bpRelative::new(model().mu()).unwrap();
+    let stm =
+        GeometricElements::one_period(&rel, &h.state0, h.period, &Options::default()).unwrap();
+    let pairs = vec![(Complex::new(2.0, 0.0), relmo::astro::elements::geometric::CVec6::zeros())];
+    let err = GeometricElements::from_eigenpairs(rel, h.period, stm, &pairs, ModeChoice::Default)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no oscillatory mode"), "{err}");
 }

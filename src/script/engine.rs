@@ -257,6 +257,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::modes::register(engine);
     super::periodic::register(engine);
     super::periodic::register_plots(engine, session);
+    super::elements::register(engine);
     super::plot::register(engine, session);
     super::plot_modes::register(engine, session);
     register_checks(engine, session);

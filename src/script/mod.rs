@@ -13,6 +13,7 @@
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, Floquet `orbit.modes()` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
+//! | [`elements`] | E&B geometric elements: `orbit.geometric()`, `orbit.elements(x, t)`, `ElementSet`, `g.natural`, `g.shoot` -> `Transfer` |
 //! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
@@ -54,6 +55,7 @@ macro_rules! getter {
 pub mod args;
 pub mod checks;
 pub mod cr3bp;
+pub mod elements;
 pub mod engine;
 pub mod errors;
 pub mod kepler;

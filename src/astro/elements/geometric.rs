@@ -44,9 +44,11 @@
 //! instead, deterministically: for n-hat . o_h the order is o_h, o_r, o_theta; for a . o_theta it is
 //! o_theta, o_r, o_h. [`SignChecks`] records which axis decided.
 
-use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, RelativeStmTrajectory};
+use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, RelativeStmTrajectory, Vec12};
+use crate::astro::floquet;
 use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
 use crate::astro::integrate::Options;
+use crate::astro::periodic::PeriodicOrbit;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::{Complex, SMatrix, SVector};
 
@@ -59,8 +61,11 @@ pub const SIGN_CHECK_TOLERANCE: f64 = 1e-9;
 /// A multiplier counts as on the unit circle when ||lambda| - 1| is below this.
 pub const UNIT_CIRCLE_TOLERANCE: f64 = 1e-6;
 
-/// Multipliers closer than this to +1 belong to the trivial (periodic-orbit) pair.
-pub const TRIVIAL_TOLERANCE: f64 = 1e-5;
+/// Multipliers closer than this to +1 belong to the trivial (periodic-orbit) pair. The pair
+/// is a Jordan block, so an integration error delta of the monodromy splits it by about
+/// sqrt(delta): up to ~1e-4 at rtol 1e-13 (a complex pair at angle 8e-5 rad was seen for the
+/// 14.48 d halo).
+pub const TRIVIAL_TOLERANCE: f64 = 1e-3;
 
 /// Which oscillatory mode defines the center plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -609,6 +614,38 @@ impl GeometricElements {
         relative.propagate_stm(0.0, *target0, period, opts)
     }
 
+    /// Integration tolerance (rtol = atol) of the one-period LVLH STM of [`Self::new`]:
+    /// tighter than the default 1e-12 because the eigenvector at any time comes from it (at
+    /// the NRHO perilune, 1e-12 leaves ~5e-8 / TU in the element rates of exact linear
+    /// quasi-periodic motion, 1e-13 ~1e-9 / TU; 1e-14 is no better, round-off).
+    pub const STM_TOLERANCE: f64 = 1e-13;
+
+    /// The element set of a corrected periodic orbit (epoch t = 0 at `orbit.state0`): the
+    /// LVLH monodromy over one period (E&B Eq. 18-19, rtol = atol = [`Self::STM_TOLERANCE`]),
+    /// its multipliers and eigenvectors ([`floquet::eigenvalues`], [`floquet::eigenvector`]),
+    /// the oscillatory mode chosen by `choice`, normalised by E&B Eq. 26-31.
+    pub fn new(orbit: &PeriodicOrbit, choice: ModeChoice) -> Result<Self> {
+        let relative = Cr3bpRelative { cr3bp: orbit.model.dynamics };
+        let opts = Options::with_tol(Self::STM_TOLERANCE, Self::STM_TOLERANCE);
+        let stm = Self::one_period(&relative, &orbit.state0, orbit.period, &opts)?;
+        let m = stm.final_stm();
+        let multipliers = floquet::eigenvalues(&m)?;
+        let mut pairs = Vec::new();
+        for l in multipliers {
+            // Only the candidates of an oscillatory mode need eigenvectors (not the trivial
+            // Jordan pair at +1, where inverse iteration is inaccurate).
+            if (l.norm() - 1.0).abs() < UNIT_CIRCLE_TOLERANCE
+                && l.im > 0.0
+                && (l - Complex::new(1.0, 0.0)).norm() > TRIVIAL_TOLERANCE
+            {
+                pairs.push((l, floquet::eigenvector(&m, l)?));
+            } else {
+                pairs.push((l, CVec6::zeros()));
+            }
+        }
+        Self::from_eigenpairs(relative, orbit.period, stm, &pairs, choice)
+    }
+
     /// The element set from the one-period LVLH STM `stm` (from [`Self::one_period`]) and the
     /// eigenpairs (multiplier, eigenvector) of its monodromy `stm.final_stm()`, choosing the
     /// oscillatory mode by `choice` ([`select_mode`]) and normalising it (E&B Eq. 26-31).
@@ -731,6 +768,50 @@ impl GeometricElements {
     /// The LVLH relative state of the non-singular elements at t (E&B Eq. 42, 47).
     pub fn state_from_nonsingular(&self, w: &Nonsingular, t: f64) -> Result<Vec6> {
         Ok(self.center_plane(t)?.state_from_nonsingular(w))
+    }
+
+    /// Natural motion from the elements `w0` at `t0`: (t, q, non-singular elements) at
+    /// `points` evenly spaced times over [t0, t1], from the nonlinear relative EOM (E&B Eq.
+    /// 15-16) or, with `linear`, the linearised q' = A(target) q (Eq. 19), rtol = atol = 1e-12.
+    pub fn natural_motion(
+        &self,
+        w0: &Nonsingular,
+        t0: f64,
+        t1: f64,
+        points: usize,
+        linear: bool,
+    ) -> Result<Vec<(f64, Vec6, Nonsingular)>> {
+        let q0 = self.state_from_nonsingular(w0, t0)?;
+        let target0 = self.target_at(t0)?;
+        let opts = Options::default();
+        let rel = *self.relative();
+        let sol = if linear {
+            let rhs = |_t: f64, x: &Vec12, dx: &mut Vec12| {
+                let tg = x.fixed_rows::<6>(0).into_owned();
+                let q = x.fixed_rows::<6>(6).into_owned();
+                let a = rel.plant(&tg);
+                let mut d = Vec12::zeros();
+                rel.rhs(0.0, x, &mut d);
+                dx.fixed_rows_mut::<6>(0).copy_from(&d.fixed_rows::<6>(0));
+                dx.fixed_rows_mut::<6>(6).copy_from(&(a * q));
+            };
+            let mut x0 = Vec12::zeros();
+            x0.fixed_rows_mut::<6>(0).copy_from(&target0);
+            x0.fixed_rows_mut::<6>(6).copy_from(&q0);
+            crate::astro::integrate::solve(rhs, t0, x0, t1, &opts)?
+        } else {
+            rel.propagate(t0, target0, q0, t1, &opts)?.solution
+        };
+        let n = points.max(2);
+        let mut out = Vec::with_capacity(n);
+        let mut x = Vec12::zeros();
+        for k in 0..n {
+            let t = t0 + (t1 - t0) * k as f64 / (n - 1) as f64;
+            sol.state_at_into(t, &mut x)?;
+            let q = x.fixed_rows::<6>(6).into_owned();
+            out.push((t, q, self.nonsingular(&q, t)?));
+        }
+        Ok(out)
     }
 }
 

@@ -1,0 +1,717 @@
+//! Elliott & Bosanac geometric relative elements and single shooting: `orbit.geometric(...)`
+//! (the `Geometric` type), `orbit.elements(x, t)` / `orbit.state_from_elements(el, t)`, the
+//! `ElementSet` type, natural motion `g.natural(#{...})` and transfers `g.shoot(#{...})` (the
+//! `Transfer` type).
+//!
+//! Everything is nondimensional as in the rest of the CR3BP surface (LU, TU, rad; states are
+//! LVLH relative states q = (rho, rho')); printing converts to km, m/s, rad/s. Times are
+//! measured from the orbit's epoch (`orbit.state0`).
+
+use super::args::{fixed, number, vector, Options};
+use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::periodic::Orbit;
+use super::vecmat::{Matrix, Vector};
+use crate::astro::dynamics::cr3bp::Cr3bpModel;
+use crate::astro::elements::geometric::{
+    Axis, ElementSet, GeometricElements, ModeChoice, Nonsingular,
+};
+use crate::astro::integrate::Options as IntegrationOptions;
+use crate::astro::shooting::{self, JacobianMethod, Quantity, ShootingProblem, Transfer};
+use crate::astro::Vec6;
+use nalgebra::DMatrix;
+use rhai::{Array, Dynamic, Engine, Map, INT};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// The script type `Geometric`: the element set of one orbit and oscillatory mode.
+#[derive(Debug, Clone)]
+pub struct Geometric {
+    /// The element set.
+    pub ge: Rc<GeometricElements>,
+    /// Units of the system.
+    pub model: Cr3bpModel,
+}
+
+/// The script type `ElementSet`: elements at one time, stored non-singular (so eps = 0 is
+/// representable); the geometric getters error at eps = 0.
+#[derive(Debug, Clone, Copy)]
+pub struct Elements {
+    /// The non-singular elements.
+    pub w: Nonsingular,
+    /// Length unit, km.
+    pub lu: f64,
+    /// Time unit, s.
+    pub tu: f64,
+}
+
+/// The script type `Transfer`: a converged two-impulse transfer.
+#[derive(Debug, Clone)]
+pub struct TransferRef {
+    /// The transfer.
+    pub tr: Rc<Transfer>,
+    /// Units of the system.
+    pub model: Cr3bpModel,
+}
+
+type Key = Vec<u64>;
+
+thread_local! {
+    static CACHE: RefCell<HashMap<Key, Rc<GeometricElements>>> = RefCell::new(HashMap::new());
+}
+
+/// The element set of `orbit` for `choice`, built once per orbit and mode for the session.
+fn geometric_of(orbit: &Orbit, choice: ModeChoice) -> RhaiResult<Geometric> {
+    let o = &orbit.0;
+    let mut key: Key = vec![o.model.mu().to_bits(), o.period.to_bits(), choice as u64];
+    key.extend(o.state0.iter().map(|x| x.to_bits()));
+    if let Some(ge) = CACHE.with(|c| c.borrow().get(&key).cloned()) {
+        return Ok(Geometric { ge, model: o.model });
+    }
+    let ge = Rc::new(GeometricElements::new(o, choice).script()?);
+    CACHE.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() > 64 {
+            c.clear();
+        }
+        c.insert(key, ge.clone());
+    });
+    Ok(Geometric { ge, model: o.model })
+}
+
+fn geometric_opts(orbit: &Orbit, opts: &Map) -> RhaiResult<Geometric> {
+    let o = Options::new(opts, "geometric", &["mode"])?;
+    let choice = ModeChoice::parse(&o.string_or("mode", "default")?).script()?;
+    geometric_of(orbit, choice)
+}
+
+fn vec6(x: &Vec6) -> Vector {
+    Vector::from_slice(x.as_slice())
+}
+
+const GEOMETRIC_KEYS: [&str; 6] = ["h", "eps", "theta", "hdot", "epsdot", "thetadot"];
+const NONSINGULAR_KEYS: [&str; 6] = ["h", "alpha", "beta", "hdot", "alphadot", "betadot"];
+
+/// Elements from an `ElementSet` or a map of either set (missing entries are 0).
+fn elements_arg(value: &Dynamic, what: &str) -> RhaiResult<Nonsingular> {
+    if let Some(e) = value.clone().try_cast::<Elements>() {
+        return Ok(e.w);
+    }
+    let Some(map) = value.clone().try_cast::<Map>() else {
+        return Err(runtime_error(format!(
+            "{what} must be an ElementSet or a map #{{ h, eps, theta, hdot, epsdot, thetadot }} \
+             or #{{ h, alpha, beta, hdot, alphadot, betadot }}, got {}",
+            value.type_name()
+        )));
+    };
+    let geo = map.keys().any(|k| matches!(k.as_str(), "eps" | "theta" | "epsdot" | "thetadot"));
+    let non = map.keys().any(|k| matches!(k.as_str(), "alpha" | "beta" | "alphadot" | "betadot"));
+    if geo && non {
+        return Err(runtime_error(format!(
+            "{what}: give either (eps, theta) elements or non-singular (alpha, beta), not both"
+        )));
+    }
+    let keys: &[&str] = if non { &NONSINGULAR_KEYS } else { &GEOMETRIC_KEYS };
+    let o = Options::new(&map, what, keys)?;
+    let mut v = Vec6::zeros();
+    for (i, k) in keys.iter().enumerate() {
+        v[i] = o.number_or(k, 0.0)?;
+    }
+    Ok(if non {
+        Nonsingular::from_vector(&v)
+    } else {
+        ElementSet::from_vector(&v).to_nonsingular()
+    })
+}
+
+fn elements_value(g: &Geometric, w: Nonsingular) -> Elements {
+    Elements { w, lu: g.model.lu(), tu: g.model.tu() }
+}
+
+fn state_arg(x: &Dynamic, what: &str) -> RhaiResult<Vec6> {
+    fixed::<6>(x, what)
+}
+
+fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<Elements> {
+    let q = state_arg(x, "elements: state")?;
+    let t = number(t, "elements: t")?;
+    let w = g.ge.nonsingular(&q, t).script()?;
+    // The geometric set is undefined at eps = 0: say so here, pointing to the non-singular one.
+    w.to_elements().script()?;
+    Ok(elements_value(g, w))
+}
+
+fn nonsingular_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<Elements> {
+    let q = state_arg(x, "nonsingular_elements: state")?;
+    let t = number(t, "nonsingular_elements: t")?;
+    Ok(elements_value(g, g.ge.nonsingular(&q, t).script()?))
+}
+
+fn state_at(g: &Geometric, el: &Dynamic, t: &Dynamic) -> RhaiResult<Vector> {
+    let w = elements_arg(el, "state_from_elements: elements")?;
+    let t = number(t, "state_from_elements: t")?;
+    Ok(vec6(&g.ge.state_from_nonsingular(&w, t).script()?))
+}
+
+fn describe_geometric(g: &Geometric) -> String {
+    let m = g.ge.mode();
+    let c = g.ge.sign_checks();
+    format!(
+        "Geometric elements ({} mode, multiplier angle {:.6} rad, T = {:.6} d; sign checks: \
+         n.o_h = {:.3e}{}, a.o_theta = {:.3e}{})",
+        if m.is_in_plane() { "in-plane" } else { "out-of-plane" },
+        m.multiplier.arg(),
+        g.model.tu_to_days(g.ge.period()),
+        c.normal_dot_cross_track,
+        if c.conjugated { " -> conjugated" } else { "" },
+        c.axis_dot_along_track,
+        match (c.negated, c.semi_major_axis) {
+            (n, Axis::AlongTrack) => if n { " -> negated" } else { "" }.to_string(),
+            (n, a) =>
+                format!(" (round-off: decided by {:?}){}", a, if n { " -> negated" } else { "" }),
+        }
+    )
+}
+
+fn describe_elements(e: &Elements) -> String {
+    match e.w.to_elements() {
+        Ok(el) => el.describe(e.lu, e.tu),
+        Err(_) => e.w.describe(e.lu, e.tu),
+    }
+}
+
+fn axis_name(a: Axis) -> &'static str {
+    match a {
+        Axis::Radial => "radial",
+        Axis::AlongTrack => "along-track",
+        Axis::CrossTrack => "cross-track",
+    }
+}
+
+/// Natural motion from elements: `points` samples over [t0, t1] of the nonlinear (or, with
+/// `linear: true`, linearised) relative motion, with the elements at each sample.
+fn natural(g: &Geometric, opts: &Map) -> RhaiResult<Map> {
+    let o = Options::new(opts, "natural", &["from", "t0", "t1", "revs", "points", "linear"])?;
+    let from = o
+        .get("from")
+        .ok_or_else(|| runtime_error("natural: missing option `from` (elements at t0)"))?;
+    let w0 = elements_arg(from, "natural: from")?;
+    let t0 = o.number_or("t0", 0.0)?;
+    let t1 = match (o.number_opt("t1")?, o.number_opt("revs")?) {
+        (Some(t1), None) => t1,
+        (None, Some(r)) => t0 + r * g.ge.period(),
+        (None, None) => t0 + g.ge.period(),
+        _ => return Err(runtime_error("natural: give t1 or revs, not both")),
+    };
+    let points = o.number_or("points", 1001.0)?;
+    if !(2.0..=1e6).contains(&points) {
+        return Err(runtime_error(format!("natural: points = {points} must be in 2..=1000000")));
+    }
+    let run =
+        g.ge.natural_motion(&w0, t0, t1, points as usize, o.bool_or("linear", false)?).script()?;
+    let mut m = Map::new();
+    let ts: Array = run.iter().map(|s| Dynamic::from_float(s.0)).collect();
+    let qs: Array = run.iter().map(|s| Dynamic::from(vec6(&s.1))).collect();
+    let es: Array = run.iter().map(|s| Dynamic::from(elements_value(g, s.2))).collect();
+    m.insert("t".into(), Dynamic::from_array(ts));
+    m.insert("states".into(), Dynamic::from_array(qs));
+    m.insert("elements".into(), Dynamic::from_array(es));
+    Ok(m)
+}
+
+const SHOOT_KEYS: [&str; 11] = [
+    "t0",
+    "tof",
+    "from",
+    "free",
+    "guess",
+    "constraints",
+    "tol",
+    "max_iter",
+    "jacobian",
+    "fd_step",
+    "rtol",
+];
+
+fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<TransferRef> {
+    let o = Options::new(opts, "shoot", &SHOOT_KEYS)?;
+    let t0 = o.number_or("t0", 0.0)?;
+    let tof = o.number("tof")?;
+    let from = match o.get("from") {
+        Some(v) => elements_arg(v, "shoot: from")?,
+        None => Nonsingular::default(),
+    };
+    let free: Vec<Quantity> = match o.get("free") {
+        Some(v) => v
+            .clone()
+            .try_cast::<Array>()
+            .ok_or_else(|| runtime_error("shoot: `free` must be an array of names"))?
+            .iter()
+            .map(|n| {
+                let s = n.clone().into_string().map_err(|t| {
+                    runtime_error(format!("shoot: free variable names are strings, got {t}"))
+                })?;
+                Quantity::parse(&s).script()
+            })
+            .collect::<RhaiResult<_>>()?,
+        None => {
+            return Err(runtime_error(
+                "shoot: missing option `free` (e.g. [\"hdot\", \"epsdot\", \"thetadot\"])",
+            ))
+        }
+    };
+    let guess: Vec<f64> = match o.get("guess") {
+        Some(v) => vector(v, "shoot: guess")?.iter().copied().collect(),
+        None => vec![0.0; free.len()],
+    };
+    let constraints: Vec<(Quantity, f64)> = match o.get("constraints") {
+        Some(v) => {
+            let m = v.clone().try_cast::<Map>().ok_or_else(|| {
+                runtime_error(
+                    "shoot: `constraints` must be a map #{ h: 0.0, eps: ..., epsdot: 0.0 }",
+                )
+            })?;
+            m.iter()
+                .map(|(k, v)| {
+                    Ok((
+                        Quantity::parse(k).script()?,
+                        number(v, &format!("shoot: constraint {k}"))?,
+                    ))
+                })
+                .collect::<RhaiResult<_>>()?
+        }
+        None => return Err(runtime_error("shoot: missing option `constraints` (arrival values)")),
+    };
+    let mut p = ShootingProblem::new(t0, tof, from, free, guess, constraints);
+    p.tolerance = o.number_or("tol", 1e-11)?;
+    let max_iter = o.number_or("max_iter", 25.0)?;
+    if !(0.0..=1000.0).contains(&max_iter) {
+        return Err(runtime_error(format!("shoot: max_iter = {max_iter} must be in 0..=1000")));
+    }
+    p.max_iterations = max_iter as usize;
+    let rtol = o.number_or("rtol", 1e-12)?;
+    p.integration = IntegrationOptions::with_tol(rtol, rtol);
+    p.jacobian = match o.string_or("jacobian", "fd")?.as_str() {
+        "fd" | "finite-difference" => {
+            JacobianMethod::FiniteDifference { relative_step: o.number_or("fd_step", 1e-6)? }
+        }
+        "stm" | "analytic" => JacobianMethod::Stm,
+        other => {
+            return Err(runtime_error(format!(
+                "shoot: jacobian \"{other}\": use \"fd\" (forward differences) or \"stm\""
+            )))
+        }
+    };
+    let tr = shooting::shoot(&g.ge, &p).map_err(|e| runtime_error(e.to_string()))?;
+    Ok(TransferRef { tr: Rc::new(tr), model: g.model })
+}
+
+fn describe_transfer(t: &TransferRef) -> String {
+    let mps = t.model.vu() * 1000.0;
+    let burns: Vec<String> =
+        t.tr.burns
+            .iter()
+            .map(|b| format!("{:.4} m/s at t = {:.6} TU", b.dv.norm() * mps, b.t))
+            .collect();
+    format!(
+        "Transfer: {} = {:.4} m/s total, {} Newton iterations, |F| = {:.2e}",
+        burns.join(" + "),
+        t.tr.total_dv * mps,
+        t.tr.iterations,
+        t.tr.history.last().map_or(f64::NAN, |h| h.norm)
+    )
+}
+
+fn floats(xs: &[f64]) -> Array {
+    xs.iter().map(|x| Dynamic::from_float(*x)).collect()
+}
+
+/// Register `Geometric`, `ElementSet`, `Transfer` and the element functions on `Orbit`.
+pub fn register(engine: &mut Engine) {
+    engine.register_type_with_name::<Geometric>("Geometric");
+    engine.register_type_with_name::<Elements>("ElementSet");
+    engine.register_type_with_name::<TransferRef>("Transfer");
+
+    // --- on Orbit ---
+    reg!(engine, "geometric", ["orbit: Orbit", "Geometric"],
+        "E&B geometric relative elements of the orbit (default mode: the only oscillatory mode, or the in-plane one when there are two).",
+        |o: &mut Orbit| geometric_of(o, ModeChoice::Default));
+    reg!(engine, "geometric", ["orbit: Orbit", "options: map", "Geometric"],
+        "E&B geometric relative elements with options: #{ mode: \"in-plane\" | \"out-of-plane\" | \"default\" }.",
+        |o: &mut Orbit, opts: Map| geometric_opts(o, &opts));
+    reg!(engine, "elements", ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
+        "E&B elements (h, eps, theta and rates, Eq. 43-51) of the LVLH relative state at t TU from the epoch (default mode). Error at eps = 0: use nonsingular_elements.",
+        |o: &mut Orbit, x: Dynamic, t: Dynamic| {
+            geometric_elements_at(&geometric_of(o, ModeChoice::Default)?, &x, &t)
+        });
+    reg!(engine, "nonsingular_elements", ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
+        "E&B non-singular elements (h, alpha, beta and rates, Eq. 43, 49) of the LVLH relative state at t (default mode).",
+        |o: &mut Orbit, x: Dynamic, t: Dynamic| {
+            nonsingular_at(&geometric_of(o, ModeChoice::Default)?, &x, &t)
+        });
+    reg!(engine, "state_from_elements", ["orbit: Orbit", "elements: ElementSet", "t: float", "Vec"],
+        "LVLH relative state of elements (an ElementSet or #{ h, eps, theta, hdot, epsdot, thetadot } or #{ h, alpha, beta, ... }) at t (Eq. 34, 46; default mode).",
+        |o: &mut Orbit, el: Dynamic, t: Dynamic| {
+            state_at(&geometric_of(o, ModeChoice::Default)?, &el, &t)
+        });
+
+    // --- Geometric ---
+    reg!(engine, "elements", ["g: Geometric", "state: Vec", "t: float", "ElementSet"],
+        "Elements (h, eps, theta and rates) of the LVLH relative state at t (E&B Eq. 43-51). Error at eps = 0: use nonsingular_elements.",
+        |g: &mut Geometric, x: Dynamic, t: Dynamic| geometric_elements_at(g, &x, &t));
+    reg!(engine, "nonsingular_elements", ["g: Geometric", "state: Vec", "t: float", "ElementSet"],
+        "Non-singular elements (h, alpha, beta and rates) of the LVLH relative state at t (E&B Eq. 43, 49).",
+        |g: &mut Geometric, x: Dynamic, t: Dynamic| nonsingular_at(g, &x, &t));
+    reg!(engine, "state_from_elements", ["g: Geometric", "elements: ElementSet", "t: float", "Vec"],
+        "LVLH relative state of elements (ElementSet or map of either set) at t (E&B Eq. 34, 46 / 42, 47).",
+        |g: &mut Geometric, el: Dynamic, t: Dynamic| state_at(g, &el, &t));
+    reg!(
+        engine,
+        "eigenvector",
+        ["g: Geometric", "t: float", "map"],
+        "The normalised eigenvector at t, propagated by E&B Eq. 20: #{ re: Vec, im: Vec } (LVLH).",
+        |g: &mut Geometric, t: Dynamic| {
+            let (re, im) = g.ge.eigenvector_at(number(&t, "eigenvector: t")?).script()?;
+            let mut m = Map::new();
+            m.insert("re".into(), Dynamic::from(vec6(&re)));
+            m.insert("im".into(), Dynamic::from(vec6(&im)));
+            Ok(m)
+        }
+    );
+    reg!(
+        engine,
+        "target",
+        ["g: Geometric", "t: float", "Vec"],
+        "The target's rotating-frame state at t (periodic).",
+        |g: &mut Geometric, t: Dynamic| {
+            Ok(vec6(&g.ge.target_at(number(&t, "target: t")?).script()?))
+        }
+    );
+    reg!(engine, "ellipse", ["g: Geometric", "eps: float", "t: float", "points: int", "array"],
+        "The first-order quasi-periodic relative ellipse of size eps at t (h = 0, theta over one turn, E&B Eq. 21/34): `points` LVLH positions (Vec of 3).",
+        |g: &mut Geometric, eps: Dynamic, t: Dynamic, points: INT| {
+            let eps = number(&eps, "ellipse: eps")?;
+            let t = number(&t, "ellipse: t")?;
+            if !(2..=100_000).contains(&points) {
+                return Err(runtime_error(format!("ellipse: points = {points} must be in 2..=100000")));
+            }
+            let plane = g.ge.center_plane(t).script()?;
+            Ok((0..points)
+                .map(|k| {
+                    let th = 2.0 * std::f64::consts::PI * k as f64 / (points - 1) as f64;
+                    let q = plane.state(&ElementSet { eps, theta: th, ..Default::default() });
+                    Dynamic::from(Vector::from_slice(&q.as_slice()[..3]))
+                })
+                .collect::<Array>())
+        });
+    reg!(engine, "natural", ["g: Geometric", "options: map", "map"],
+        "Natural motion from elements: #{ from: elements at t0, t0 (0), t1 or revs (1), points (1001), linear (false) } -> #{ t: [..], states: [Vec], elements: [ElementSet] } (nonlinear E&B Eq. 15-16, or Eq. 19 linearised).",
+        |g: &mut Geometric, opts: Map| natural(g, &opts));
+    reg!(engine, "shoot", ["g: Geometric", "options: map", "Transfer"],
+        "Two-impulse single shooting in elements (E&B Eq. 52-57): #{ t0 (0), tof, from: departure elements (default: the target), free: [\"hdot\", \"epsdot\", \"thetadot\"] or [\"hdot\", \"alphadot\", \"betadot\"], guess: [..], constraints: #{ h: 0, eps: .., epsdot: 0 } at arrival, tol (1e-11), max_iter (25), jacobian: \"fd\" | \"stm\", fd_step (1e-6), rtol (1e-12) }. The second burn puts the chaser on first-order quasi-periodic motion (zero element rates). Non-convergence is an error with the iteration history.",
+        |g: &mut Geometric, opts: Map| shoot(g, &opts));
+    getter!(
+        engine,
+        "Geometric",
+        "period",
+        "float",
+        "Period of the orbit, TU.",
+        |g: &mut Geometric| { Ok(g.ge.period()) }
+    );
+    getter!(
+        engine,
+        "Geometric",
+        "mode",
+        "string",
+        "\"in-plane\" or \"out-of-plane\".",
+        |g: &mut Geometric| {
+            Ok(if g.ge.mode().is_in_plane() { "in-plane" } else { "out-of-plane" }.to_string())
+        }
+    );
+    getter!(
+        engine,
+        "Geometric",
+        "multiplier",
+        "map",
+        "Monodromy multiplier of the chosen mode #{ re, im } (of the normalised eigenvector).",
+        |g: &mut Geometric| {
+            let l = g.ge.mode().multiplier;
+            let mut m = Map::new();
+            m.insert("re".into(), Dynamic::from_float(l.re));
+            m.insert("im".into(), Dynamic::from_float(l.im));
+            Ok(m)
+        }
+    );
+    getter!(
+        engine,
+        "Geometric",
+        "modes",
+        "array",
+        "All oscillatory modes: #{ kind, angle (rad), out_of_plane_fraction }.",
+        |g: &mut Geometric| {
+            Ok(g.ge
+                .modes()
+                .iter()
+                .map(|m| {
+                    let mut x = Map::new();
+                    x.insert(
+                        "kind".into(),
+                        Dynamic::from(
+                            if m.is_in_plane() { "in-plane" } else { "out-of-plane" }.to_string(),
+                        ),
+                    );
+                    x.insert("angle".into(), Dynamic::from_float(m.multiplier.arg()));
+                    x.insert(
+                        "out_of_plane_fraction".into(),
+                        Dynamic::from_float(m.out_of_plane_fraction),
+                    );
+                    Dynamic::from_map(x)
+                })
+                .collect::<Array>())
+        }
+    );
+    getter!(engine, "Geometric", "sign_checks", "map", "The two sign checks (after E&B Eq. 31): #{ n_dot_oh, conjugated, normal_axis, a_dot_otheta, negated, axis } (axis: which LVLH axis decided, see the docs).", |g: &mut Geometric| {
+        let c = g.ge.sign_checks();
+        let mut m = Map::new();
+        m.insert("n_dot_oh".into(), Dynamic::from_float(c.normal_dot_cross_track));
+        m.insert("conjugated".into(), Dynamic::from_bool(c.conjugated));
+        m.insert("normal_axis".into(), Dynamic::from(axis_name(c.normal_axis).to_string()));
+        m.insert("a_dot_otheta".into(), Dynamic::from_float(c.axis_dot_along_track));
+        m.insert("negated".into(), Dynamic::from_bool(c.negated));
+        m.insert("axis".into(), Dynamic::from(axis_name(c.semi_major_axis).to_string()));
+        Ok(m)
+    });
+    reg!(
+        engine,
+        "monodromy",
+        ["g: Geometric", "Mat"],
+        "The LVLH monodromy (E&B Eq. 18-19).",
+        |g: &mut Geometric| {
+            let m = g.ge.monodromy();
+            Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| m[(i, j)])))
+        }
+    );
+    reg!(
+        engine,
+        "to_string",
+        ["g: Geometric", "string"],
+        "Readable summary.",
+        |g: &mut Geometric| { Ok(describe_geometric(g)) }
+    );
+    reg!(
+        engine,
+        "to_debug",
+        ["g: Geometric", "string"],
+        "Readable summary.",
+        |g: &mut Geometric| { Ok(describe_geometric(g)) }
+    );
+
+    // --- ElementSet ---
+    macro_rules! el_getter {
+        ($name:literal, $doc:literal, |$e:ident| $body:expr) => {
+            getter!(engine, "ElementSet", $name, "float", $doc, |$e: &mut Elements| $body);
+        };
+    }
+    el_getter!("h", "Distance from the center plane, LU.", |e| Ok(e.w.h));
+    el_getter!("alpha", "eps cos theta, LU.", |e| Ok(e.w.alpha));
+    el_getter!("beta", "eps sin theta, LU.", |e| Ok(e.w.beta));
+    el_getter!("hdot", "dh/dt, LU/TU.", |e| Ok(e.w.hdot));
+    el_getter!("alphadot", "d alpha/dt, LU/TU.", |e| Ok(e.w.alphadot));
+    el_getter!("betadot", "d beta/dt, LU/TU.", |e| Ok(e.w.betadot));
+    el_getter!("eps", "Ellipse size, LU (error at eps = 0).", |e| Ok(e
+        .w
+        .to_elements()
+        .script()?
+        .eps));
+    el_getter!("theta", "Phase, rad in (-pi, pi] (error at eps = 0).", |e| Ok(e
+        .w
+        .to_elements()
+        .script()?
+        .theta));
+    el_getter!("epsdot", "d eps/dt, LU/TU (error at eps = 0).", |e| Ok(e
+        .w
+        .to_elements()
+        .script()?
+        .epsdot));
+    el_getter!("thetadot", "d theta/dt, rad/TU (error at eps = 0).", |e| Ok(e
+        .w
+        .to_elements()
+        .script()?
+        .thetadot));
+    reg!(
+        engine,
+        "to_map",
+        ["el: ElementSet", "map"],
+        "#{ h, eps, theta, hdot, epsdot, thetadot } (or the non-singular keys at eps = 0).",
+        |e: &mut Elements| {
+            let mut m = Map::new();
+            match e.w.to_elements() {
+                Ok(el) => {
+                    for (k, v) in GEOMETRIC_KEYS.iter().zip(el.to_vector().iter()) {
+                        m.insert((*k).into(), Dynamic::from_float(*v));
+                    }
+                }
+                Err(_) => {
+                    for (k, v) in NONSINGULAR_KEYS.iter().zip(e.w.to_vector().iter()) {
+                        m.insert((*k).into(), Dynamic::from_float(*v));
+                    }
+                }
+            }
+            Ok(m)
+        }
+    );
+    reg!(
+        engine,
+        "to_string",
+        ["el: ElementSet", "string"],
+        "Elements in km, rad, m/s, rad/s.",
+        |e: &mut Elements| { Ok(describe_elements(e)) }
+    );
+    reg!(
+        engine,
+        "to_debug",
+        ["el: ElementSet", "string"],
+        "Elements in km, rad, m/s, rad/s.",
+        |e: &mut Elements| { Ok(describe_elements(e)) }
+    );
+
+    // --- Transfer ---
+    getter!(
+        engine,
+        "Transfer",
+        "burns",
+        "array",
+        "The two impulses: [#{ t (TU), dv: Vec (LVLH, LU/TU), dv_mps (magnitude, m/s) }].",
+        |t: &mut TransferRef| {
+            let mps = t.model.vu() * 1000.0;
+            Ok(t.tr
+                .burns
+                .iter()
+                .map(|b| {
+                    let mut m = Map::new();
+                    m.insert("t".into(), Dynamic::from_float(b.t));
+                    m.insert("dv".into(), Dynamic::from(Vector::from_slice(b.dv.as_slice())));
+                    m.insert("dv_mps".into(), Dynamic::from_float(b.dv.norm() * mps));
+                    Dynamic::from_map(m)
+                })
+                .collect::<Array>())
+        }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "total_dv",
+        "float",
+        "Sum of the burn magnitudes, LU/TU.",
+        |t: &mut TransferRef| { Ok(t.tr.total_dv) }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "total_dv_mps",
+        "float",
+        "Sum of the burn magnitudes, m/s.",
+        |t: &mut TransferRef| { Ok(t.tr.total_dv * t.model.vu() * 1000.0) }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "iterations",
+        "int",
+        "Newton updates applied.",
+        |t: &mut TransferRef| { Ok(t.tr.iterations as INT) }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "history",
+        "array",
+        "Every iterate: [#{ free: [..], constraints: [..], norm }], the guess first.",
+        |t: &mut TransferRef| {
+            Ok(t.tr
+                .history
+                .iter()
+                .map(|h| {
+                    let mut m = Map::new();
+                    m.insert("free".into(), Dynamic::from_array(floats(&h.free)));
+                    m.insert("constraints".into(), Dynamic::from_array(floats(&h.constraints)));
+                    m.insert("norm".into(), Dynamic::from_float(h.norm));
+                    Dynamic::from_map(m)
+                })
+                .collect::<Array>())
+        }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "free",
+        "array",
+        "The converged free variables.",
+        |t: &mut TransferRef| { Ok(floats(&t.tr.free)) }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "departure_state",
+        "Vec",
+        "LVLH state after the first burn.",
+        |t: &mut TransferRef| { Ok(vec6(&t.tr.departure_state)) }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "arrival_state",
+        "Vec",
+        "LVLH state at arrival, before the second burn.",
+        |t: &mut TransferRef| { Ok(vec6(&t.tr.arrival_state)) }
+    );
+    getter!(
+        engine,
+        "Transfer",
+        "final_state",
+        "Vec",
+        "LVLH state after the second burn.",
+        |t: &mut TransferRef| { Ok(vec6(&t.tr.final_state)) }
+    );
+    getter!(engine, "Transfer", "t0", "float", "Departure time, TU.", |t: &mut TransferRef| {
+        Ok(t.tr.burns[0].t)
+    });
+    getter!(engine, "Transfer", "t1", "float", "Arrival time, TU.", |t: &mut TransferRef| {
+        Ok(t.tr.burns[t.tr.burns.len() - 1].t)
+    });
+    reg!(
+        engine,
+        "trajectory",
+        ["transfer: Transfer", "points: int", "array"],
+        "LVLH relative states at `points` evenly spaced times of the transfer arc.",
+        |t: &mut TransferRef, points: INT| {
+            if !(2..=1_000_000).contains(&points) {
+                return Err(runtime_error(format!(
+                    "trajectory: points = {points} must be in 2..=1000000"
+                )));
+            }
+            let sol = &t.tr.trajectory;
+            let (t0, t1) = (sol.solution.t0(), sol.solution.t1());
+            (0..points)
+                .map(|k| {
+                    let tk = t0 + (t1 - t0) * k as f64 / (points - 1) as f64;
+                    sol.relative_at(tk).script().map(|q| Dynamic::from(vec6(&q)))
+                })
+                .collect::<RhaiResult<Array>>()
+        }
+    );
+    reg!(
+        engine,
+        "to_string",
+        ["transfer: Transfer", "string"],
+        "Readable summary.",
+        |t: &mut TransferRef| { Ok(describe_transfer(t)) }
+    );
+    reg!(
+        engine,
+        "to_debug",
+        ["transfer: Transfer", "string"],
+        "Readable summary.",
+        |t: &mut TransferRef| { Ok(describe_transfer(t)) }
+    );
+}
