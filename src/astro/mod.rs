@@ -9,11 +9,13 @@
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
 //! | [`elements`] | relative element sets (orbit-element differences, E&B geometric elements) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
+//! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
 //! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
 //! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
 //! | [`shooting`] | two-impulse single shooting in geometric relative elements (E&B) |
 
 pub mod constants;
+pub mod control;
 pub mod dynamics;
 pub mod elements;
 pub mod error;

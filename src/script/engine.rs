@@ -260,6 +260,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::elements::register(engine);
     super::plot::register(engine, session);
     super::plot_modes::register(engine, session);
+    super::plan::register(engine, session);
     register_checks(engine, session);
 }
 

@@ -11,6 +11,7 @@
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
+//! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
 //! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, Floquet `orbit.modes()` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
 //! | [`elements`] | E&B geometric elements: `orbit.geometric()`, `orbit.elements(x, t)`, `ElementSet`, `g.natural`, `g.shoot` -> `Transfer` |
@@ -61,6 +62,7 @@ pub mod errors;
 pub mod kepler;
 pub mod modes;
 pub mod periodic;
+pub mod plan;
 pub mod plot;
 pub mod plot_modes;
 pub mod resolver;
