@@ -52,7 +52,7 @@ fn km(x: f64) -> f64 {
 
 // ---------------------------------------------------------------------------------------------
 
-use relmo::astro::shooting::{self, JacobianMethod, Quantity, ShootingProblem};
+use relmo::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem};
 
 fn example1(period: f64) -> ShootingProblem {
     let tof = 0.1 * period;
@@ -286,7 +286,7 @@ fn example1_halo_reconfiguration_costs_0_289_mps() {
             let mut p = example1(h.period);
             p.jacobian = jm;
             let tr = shooting::shoot(&ge, &p).unwrap();
-            let (d1, d2) = (tr.burns[0].dv.norm(), tr.burns[1].dv.norm());
+            let (d1, d2) = (tr.plan.burns[0].dv.norm(), tr.plan.burns[1].dv.norm());
             println!(
                 "ex1 {days} d {jm:?}: {} + {} = {} m/s, {} updates",
                 mps(d1),
@@ -316,7 +316,7 @@ fn example2_dro_deployment_costs_0_190_mps() {
             let mut p = example2(d.period);
             p.jacobian = jm;
             let tr = shooting::shoot(&ge, &p).unwrap();
-            let (d1, d2) = (tr.burns[0].dv.norm(), tr.burns[1].dv.norm());
+            let (d1, d2) = (tr.plan.burns[0].dv.norm(), tr.plan.burns[1].dv.norm());
             println!(
                 "ex2 {days} d {jm:?}: {} + {} = {} m/s, {} updates",
                 mps(d1),

@@ -12,7 +12,6 @@
 //! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
 //! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
 //! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
-//! | [`shooting`] | two-impulse single shooting in geometric relative elements (E&B) |
 
 pub mod constants;
 pub mod control;
@@ -25,7 +24,6 @@ pub mod integrate;
 pub mod kepler;
 pub mod modes;
 pub mod periodic;
-pub mod shooting;
 
 pub use error::{Error, Result};
 

@@ -11,12 +11,12 @@ use super::args::{fixed, number, vector, Options};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::periodic::Orbit;
 use super::vecmat::{Matrix, Vector};
+use crate::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem, Transfer};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::elements::geometric::{
     Axis, ElementSet, GeometricElements, ModeChoice, Nonsingular,
 };
 use crate::astro::integrate::Options as IntegrationOptions;
-use crate::astro::shooting::{self, JacobianMethod, Quantity, ShootingProblem, Transfer};
 use crate::astro::Vec6;
 use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
@@ -309,7 +309,8 @@ fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<TransferRef> {
 fn describe_transfer(t: &TransferRef) -> String {
     let mps = t.model.vu() * 1000.0;
     let burns: Vec<String> =
-        t.tr.burns
+        t.tr.plan
+            .burns
             .iter()
             .map(|b| format!("{:.4} m/s at t = {:.6} TU", b.dv.norm() * mps, b.t))
             .collect();
@@ -581,17 +582,19 @@ pub fn register(engine: &mut Engine) {
         "Transfer",
         "burns",
         "array",
-        "The two impulses: [#{ t (TU), dv: Vec (LVLH, LU/TU), dv_mps (magnitude, m/s) }].",
+        "The two impulses, as in a ManeuverPlan: [#{ t (TU), dv: Vec (LVLH, LU/TU), dv_norm (LU/TU), dv_mps (m/s), dc: change of the non-singular elements }].",
         |t: &mut TransferRef| {
             let mps = t.model.vu() * 1000.0;
             Ok(t.tr
-                .burns
+                .plan.burns
                 .iter()
                 .map(|b| {
                     let mut m = Map::new();
                     m.insert("t".into(), Dynamic::from_float(b.t));
                     m.insert("dv".into(), Dynamic::from(Vector::from_slice(b.dv.as_slice())));
-                    m.insert("dv_mps".into(), Dynamic::from_float(b.dv.norm() * mps));
+                    m.insert("dv_norm".into(), Dynamic::from_float(b.dv.norm()));
+                m.insert("dv_mps".into(), Dynamic::from_float(b.dv.norm() * mps));
+                m.insert("dc".into(), Dynamic::from(Vector::from_slice(b.dc.as_slice())));
                     Dynamic::from_map(m)
                 })
                 .collect::<Array>())
@@ -674,10 +677,10 @@ pub fn register(engine: &mut Engine) {
         |t: &mut TransferRef| { Ok(vec6(&t.tr.final_state)) }
     );
     getter!(engine, "Transfer", "t0", "float", "Departure time, TU.", |t: &mut TransferRef| {
-        Ok(t.tr.burns[0].t)
+        Ok(t.tr.plan.burns[0].t)
     });
     getter!(engine, "Transfer", "t1", "float", "Arrival time, TU.", |t: &mut TransferRef| {
-        Ok(t.tr.burns[t.tr.burns.len() - 1].t)
+        Ok(t.tr.plan.burns[t.tr.plan.burns.len() - 1].t)
     });
     reg!(
         engine,

@@ -13,10 +13,12 @@
 //! | [`two_burn`] | two burns at given times (the 6x6 solve), condition numbers, scans over pairs |
 //! | [`lqr`] | LQR in c-space (Eq. 52-55): the backward Riccati equation, the closed loop |
 //! | [`plan`] | [`plan::ManeuverPlan`]: burns, c(t), linear and nonlinear application, export |
+//! | [`shooting`] | two-impulse single shooting in E&B geometric relative elements (Eq. 52-57) |
 
 pub mod impulsive;
 pub mod lqr;
 pub mod plan;
+pub mod shooting;
 pub mod two_burn;
 
 use crate::astro::modes::FundamentalSolutions;

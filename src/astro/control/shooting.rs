@@ -16,9 +16,13 @@
 //! theta-dot = 0, the equilibrium set of E&B), so it cancels what is left of h-dot and
 //! theta-dot (eps-dot is already a constraint in the paper's examples).
 //!
-//! The result is a [`Transfer`] (burns `{t, dv}`, total Dv, iterations and history) shaped like
-//! the maneuver plans of the control work, so it can become one of them.
+//! The result is a [`Transfer`]: the Newton iterations and history, the states, and the two
+//! impulses as a [`ManeuverPlan`] of the control work, whose "constants" are here the
+//! non-singular elements w = (h, alpha, beta, h-dot, alpha-dot, beta-dot) at the burn times:
+//! c0 = the departure elements, c_target = the arrival elements with zero rates, and each
+//! burn's dc = K(t)^-1 [0; dv] = [0; R(t)^-1 dv] (E&B Eq. 43, 49), dv in LVLH components (LU/TU).
 
+use crate::astro::control::plan::{Burn, ManeuverPlan};
 use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, RelativeTrajectory, Vec12};
 use crate::astro::elements::geometric::{CenterPlane, ElementSet, GeometricElements, Nonsingular};
 use crate::astro::frames::cr3bp_lvlh::{skew, Cr3bpLvlh};
@@ -296,21 +300,12 @@ pub struct Iteration {
     pub norm: f64,
 }
 
-/// An impulse: time from the orbit's epoch (TU) and velocity change in LVLH components
-/// (LU/TU).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Burn {
-    /// Time, TU.
-    pub t: f64,
-    /// Delta-v, LVLH components, LU/TU.
-    pub dv: Vec3,
-}
-
 /// A converged two-impulse transfer.
 #[derive(Debug, Clone)]
 pub struct Transfer {
-    /// Departure burn, then the arrival burn.
-    pub burns: Vec<Burn>,
+    /// The two impulses (departure, arrival) as a maneuver plan in non-singular elements
+    /// (see the module doc); burn times in TU from the orbit's epoch, dv LVLH in LU/TU.
+    pub plan: ManeuverPlan,
     /// Sum of the burn magnitudes, LU/TU.
     pub total_dv: f64,
     /// Newton updates applied (the last iterate in `history` meets the tolerance).
@@ -688,10 +683,18 @@ pub fn shoot(
     let q_after = plane_f.state_from_nonsingular(&on_motion);
     let dv1 = Vec3::new(q0[3] - setup.q_pre[3], q0[4] - setup.q_pre[4], q0[5] - setup.q_pre[5]);
     let dv2 = Vec3::new(q_after[3] - qf[3], q_after[4] - qf[4], q_after[5] - qf[5]);
-    let burns = vec![Burn { t: problem.t0, dv: dv1 }, Burn { t: setup.t1, dv: dv2 }];
+    let dc = |plane: &CenterPlane, dv: &Vec3| {
+        plane.state_to_nonsingular_matrix() * Vec6::new(0.0, 0.0, 0.0, dv.x, dv.y, dv.z)
+    };
+    let burns = vec![
+        Burn { t: problem.t0, dv: dv1, dc: dc(&setup.plane0, &dv1) },
+        Burn { t: setup.t1, dv: dv2, dc: dc(&plane_f, &dv2) },
+    ];
+    let plan =
+        ManeuverPlan::new(problem.departure.to_vector(), on_motion.to_vector(), burns, "LVLH");
     Ok(Transfer {
-        total_dv: dv1.norm() + dv2.norm(),
-        burns,
+        total_dv: plan.total_dv(),
+        plan,
         iterations,
         history,
         free: v,
