@@ -7,7 +7,7 @@
 //! | [`kepler`] | Keplerian elements <-> inertial state, anomalies, period |
 //! | [`frames`] | LVLH (Hill) frames of a Keplerian chief and of a CR3BP target about P2 |
 //! | [`dynamics`] | two-body, J2, CR3BP equations of motion; linearised relative plants |
-//! | [`elements`] | relative element sets (orbit-element differences) |
+//! | [`elements`] | relative element sets (orbit-element differences, E&B geometric elements) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
 //! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
 //! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
