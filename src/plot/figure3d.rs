@@ -275,7 +275,10 @@ impl Figure3d {
             .iter()
             .filter_map(|&(x, y)| project(&[x, y, zr.1]))
             .min_by_key(|p| p.0)
-            .map(|(x, y)| (x, y - 22));
+            // Centred text must not run off the left edge of the figure.
+            .map(|(x, y)| {
+                (x.max(draw::text_width(&self.z_label, draw::LABEL_FONT) / 2 + 4), y - 22)
+            });
         let labels = [
             (&self.x_label, bottom_label([[xm, yr.0, zr.0], [xm, yr.1, zr.0]])),
             (&self.y_label, bottom_label([[xr.0, ym, zr.0], [xr.1, ym, zr.0]])),
