@@ -8,7 +8,6 @@ use relmo::plot::{
 use relmo::script::{Relmo, Settings};
 use rhai::Scope;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// A fresh folder per test, removed when the test passes (set `RELMO_KEEP_PLOTS=1` to keep
 /// the figures and look at them).
@@ -312,7 +311,9 @@ fn bad_figures_give_the_documented_errors_and_write_nothing() {
 }
 
 #[test]
-fn twenty_thousand_points_render_quickly() {
+fn twenty_thousand_points_are_thinned_to_what_the_pixels_show() {
+    // Speed is for benchmarks; here the property behind it: 2 x 20k data points become far
+    // fewer drawn vertices (points closer than 3 px are dropped), so the SVG stays small.
     let pts: Vec<[f64; 2]> = (0..20_000)
         .map(|i| {
             let t = i as f64 * 1e-3;
@@ -322,12 +323,10 @@ fn twenty_thousand_points_render_quickly() {
     let fig = Figure2d::new("20k")
         .series(Series::new(pts.clone()).label("spiral"))
         .series(Series::new(pts.iter().map(|p| [p[0] * 0.5, p[1] * 0.5])).style(LineStyle::Dashed));
-    let _ = render_svg(&fig).unwrap(); // warm-up
-    let start = Instant::now();
     let svg = render_svg(&fig).unwrap();
-    let elapsed = start.elapsed();
-    // Budget 100 ms (the test profile is optimised); typical is a few ms.
-    assert!(elapsed.as_millis() < 100, "took {elapsed:?}");
+    let vertices = svg.matches(',').count();
+    println!("{vertices} drawn vertices");
+    assert!(vertices < 10_000, "{vertices} drawn vertices for 40000 data points");
     assert!(svg.contains("spiral"));
 }
 
