@@ -15,46 +15,11 @@ use relmo::astro::control::two_burn::two_burn_scan;
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
 use relmo::astro::kepler::Elements;
+use relmo::astro::modes::cw::CwModes;
 use relmo::astro::modes::kepler::SphericalModes;
-use relmo::astro::modes::{FundamentalSolutions, ModeKind, Normalized};
-use relmo::astro::{Mat6, Result, Vec6};
+use relmo::astro::modes::{FundamentalSolutions, Normalized};
+use relmo::astro::Vec6;
 use std::hint::black_box;
-
-struct Cw {
-    n: f64,
-}
-
-impl FundamentalSolutions for Cw {
-    fn psi(&self, t: f64) -> Result<Mat6> {
-        let n = self.n;
-        let (s, c) = (n * t).sin_cos();
-        #[rustfmt::skip]
-        let p = Mat6::new(
-            0.0, -2.0 / (3.0 * n), -c / n, s / n, 0.0, 0.0,
-            1.0, t, 2.0 * s / n, 2.0 * c / n, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 2.0 * s / n, 2.0 * c / n,
-            0.0, 0.0, s, c, 0.0, 0.0,
-            0.0, 1.0, 2.0 * c, -2.0 * s, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 2.0 * c, -2.0 * s,
-        );
-        Ok(p)
-    }
-    fn epoch(&self) -> f64 {
-        0.0
-    }
-    fn period(&self) -> f64 {
-        2.0 * std::f64::consts::PI / self.n
-    }
-    fn kinds(&self) -> [ModeKind; 6] {
-        [ModeKind::Periodic; 6]
-    }
-    fn names(&self) -> [&'static str; 6] {
-        ["1", "2", "3", "4", "5", "6"]
-    }
-    fn frame(&self) -> &'static str {
-        "LVLH"
-    }
-}
 
 fn impulsive(c: &mut Criterion) {
     let chief = Elements::new(
@@ -94,7 +59,8 @@ fn impulsive(c: &mut Criterion) {
     }
     group.finish();
 
-    let cw = Cw { n: (398600.4418f64 / 8600f64.powi(3)).sqrt() };
+    let cw =
+        CwModes::new((398600.4418f64 / 8600f64.powi(3)).sqrt(), 0.0).expect("valid mean motion");
     let n = cw.n;
     let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
     let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);

@@ -10,6 +10,7 @@ use relmo::astro::control::two_burn::{two_burn, two_burn_scan};
 use relmo::astro::control::{control_matrix, grid};
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::integrate::Options;
+use relmo::astro::modes::cw::CwModes;
 use relmo::astro::modes::{FundamentalSolutions, ModeKind, Normalized};
 use relmo::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
@@ -17,62 +18,24 @@ const MU: f64 = 398600.4418;
 const R_CHIEF: f64 = 7000.0;
 
 /// B&S Eq. 15: the CW fundamental solutions (circular chief, mean motion n).
-#[derive(Debug, Clone, Copy)]
-struct Cw {
-    n: f64,
+/// The CW modes of B&S Eq. 15 (the library's), about a 7000 km circular chief.
+type Cw = CwModes;
+
+fn leo() -> Cw {
+    CwModes::new((MU / R_CHIEF.powi(3)).sqrt(), 0.0).expect("valid mean motion")
 }
 
-impl Cw {
-    fn leo() -> Self {
-        Cw { n: (MU / R_CHIEF.powi(3)).sqrt() }
-    }
-    /// The CW plant: x'' = 3n^2 x + 2n y', y'' = -2n x', z'' = -n^2 z.
-    fn plant(&self) -> Mat6 {
-        let n = self.n;
-        let mut a = Mat6::zeros();
-        a.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
-        a[(3, 0)] = 3.0 * n * n;
-        a[(3, 4)] = 2.0 * n;
-        a[(4, 3)] = -2.0 * n;
-        a[(5, 2)] = -n * n;
-        a
-    }
+/// The CW plant, to check the modes against the CW equations independently.
+fn plant(n: f64) -> Mat6 {
+    let mut a = Mat6::zeros();
+    a.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
+    a[(3, 0)] = 3.0 * n * n;
+    a[(3, 4)] = 2.0 * n;
+    a[(4, 3)] = -2.0 * n;
+    a[(5, 2)] = -n * n;
+    a
 }
 
-impl FundamentalSolutions for Cw {
-    fn psi(&self, t: f64) -> Result<Mat6> {
-        let n = self.n;
-        let (s, c) = (n * t).sin_cos();
-        #[rustfmt::skip]
-        let p = Mat6::new(
-            0.0, -2.0 / (3.0 * n), -c / n, s / n, 0.0, 0.0,
-            1.0, t, 2.0 * s / n, 2.0 * c / n, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 2.0 * s / n, 2.0 * c / n,
-            0.0, 0.0, s, c, 0.0, 0.0,
-            0.0, 1.0, 2.0 * c, -2.0 * s, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 2.0 * c, -2.0 * s,
-        );
-        Ok(p)
-    }
-    fn epoch(&self) -> f64 {
-        0.0
-    }
-    fn period(&self) -> f64 {
-        2.0 * std::f64::consts::PI / self.n
-    }
-    fn kinds(&self) -> [ModeKind; 6] {
-        use ModeKind::*;
-        [Periodic, Drift, Periodic, Periodic, Periodic, Periodic]
-    }
-    fn names(&self) -> [&'static str; 6] {
-        ["along-track", "drift", "ellipse-c", "ellipse-s", "cross-track-s", "cross-track-c"]
-    }
-    fn frame(&self) -> &'static str {
-        "LVLH"
-    }
-}
-
-/// CW modes with column i multiplied by `s[i]` (so the constants are divided by it).
 struct Scaled {
     inner: Cw,
     s: Vec6,
@@ -106,7 +69,7 @@ impl FundamentalSolutions for Scaled {
 /// An initial and a target set of constants (km, km/s of the unnormalised CW modes): a
 /// drifting, inclined ellipse to a smaller non-drifting one.
 fn example() -> (Cw, Vec6, Vec6) {
-    let cw = Cw::leo();
+    let cw = leo();
     let n = cw.n;
     let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
     let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);
@@ -121,11 +84,11 @@ fn example_times(cw: &Cw, points: usize) -> Vec<f64> {
 fn cw_modes_satisfy_the_cw_equations() {
     // Psi' = A Psi by central differences (step 1e-2 s: truncation ~1e-4 n^3 ~ 1e-14 in the
     // entries, round-off ~1e-14 / 1e-2); and Eq. 16 inverts Eq. 15 at t = 0.
-    let cw = Cw::leo();
+    let cw = leo();
     for &t in &[0.0, 1234.5, 7000.0] {
         let h = 1e-2;
         let d = (cw.psi(t + h).unwrap() - cw.psi(t - h).unwrap()) / (2.0 * h);
-        let err = (d - cw.plant() * cw.psi(t).unwrap()).abs().max();
+        let err = (d - plant(cw.n) * cw.psi(t).unwrap()).abs().max();
         assert!(err < 1e-10, "Psi' - A Psi = {err:e} at t = {t}");
     }
     let n = cw.n;
