@@ -1,8 +1,11 @@
 //! Maneuver plans in c-space (B&S Section III.B-C): the impulsive SOCP and its dual, two-burn
-//! transfers, LQR. The CW modes of B&S Eq. 15 are written here, so the generic core is tested
-//! without any other mode family.
+//! transfers, LQR. Most tests plan on the library's CW modes of B&S Eq. 15 (cheap and exact), so
+//! the generic planner is tested apart from the Keplerian and Floquet mode families; `keplerian`
+//! repeats the paper's Section IV.C example. The CR3BP Tables 2-4 are script checks
+//! (`scripts::table2_stable_halo_control` and the next two).
 
-use approx::assert_relative_eq;
+use crate::common::assert_rel;
+use relmo::astro::constants::EARTH;
 use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
 use relmo::astro::control::lqr::{lqr, LqrWeights};
 use relmo::astro::control::plan::{LvlhNonlinear, ManeuverPlan};
@@ -14,30 +17,17 @@ use relmo::astro::modes::cw::CwModes;
 use relmo::astro::modes::{FundamentalSolutions, ModeKind, Normalized};
 use relmo::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
-const MU: f64 = 398600.4418;
+const MU: f64 = EARTH.mu;
 const R_CHIEF: f64 = 7000.0;
 
-/// B&S Eq. 15: the CW fundamental solutions (circular chief, mean motion n).
-/// The CW modes of B&S Eq. 15 (the library's), about a 7000 km circular chief.
-type Cw = CwModes;
-
-fn leo() -> Cw {
+/// The CW modes of B&S Eq. 15 about a 7000 km circular chief.
+fn leo() -> CwModes {
     CwModes::new((MU / R_CHIEF.powi(3)).sqrt(), 0.0).expect("valid mean motion")
 }
 
-/// The CW plant, to check the modes against the CW equations independently.
-fn plant(n: f64) -> Mat6 {
-    let mut a = Mat6::zeros();
-    a.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
-    a[(3, 0)] = 3.0 * n * n;
-    a[(3, 4)] = 2.0 * n;
-    a[(4, 3)] = -2.0 * n;
-    a[(5, 2)] = -n * n;
-    a
-}
-
+/// CW modes with their columns scaled by `s` (the constants scale by 1 / s).
 struct Scaled {
-    inner: Cw,
+    inner: CwModes,
     s: Vec6,
 }
 
@@ -68,7 +58,7 @@ impl FundamentalSolutions for Scaled {
 
 /// An initial and a target set of constants (km, km/s of the unnormalised CW modes): a
 /// drifting, inclined ellipse to a smaller non-drifting one.
-fn example() -> (Cw, Vec6, Vec6) {
+fn example() -> (CwModes, Vec6, Vec6) {
     let cw = leo();
     let n = cw.n;
     let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
@@ -76,38 +66,13 @@ fn example() -> (Cw, Vec6, Vec6) {
     (cw, c0, c1)
 }
 
-fn example_times(cw: &Cw, points: usize) -> Vec<f64> {
+fn example_times(cw: &CwModes, points: usize) -> Vec<f64> {
     grid(0.1 * cw.period(), 1.6 * cw.period(), points).unwrap()
 }
 
 #[test]
-fn cw_modes_satisfy_the_cw_equations() {
-    // Psi' = A Psi by central differences (step 1e-2 s: truncation ~1e-4 n^3 ~ 1e-14 in the
-    // entries, round-off ~1e-14 / 1e-2); and Eq. 16 inverts Eq. 15 at t = 0.
-    let cw = leo();
-    for &t in &[0.0, 1234.5, 7000.0] {
-        let h = 1e-2;
-        let d = (cw.psi(t + h).unwrap() - cw.psi(t - h).unwrap()) / (2.0 * h);
-        let err = (d - plant(cw.n) * cw.psi(t).unwrap()).abs().max();
-        assert!(err < 1e-10, "Psi' - A Psi = {err:e} at t = {t}");
-    }
-    let n = cw.n;
-    let x0 = Vec6::new(0.3, -1.2, 0.4, 1e-3, -2e-4, 5e-4);
-    let c = cw.constants(&x0, 0.0).unwrap();
-    let eq16 = Vec6::new(
-        x0[1] - 2.0 / n * x0[3],
-        -6.0 * n * x0[0] - 3.0 * x0[4],
-        3.0 * n * x0[0] + 2.0 * x0[4],
-        x0[3],
-        x0[5] / 2.0,
-        n / 2.0 * x0[2],
-    );
-    assert_relative_eq!(c, eq16, max_relative = 1e-12);
-}
-
-#[test]
 fn primal_and_dual_optimum_agree_and_the_plan_reaches_the_target() {
-    // Tolerances: clarabel's gap tolerance is 1e-10, so 1e-6 (the issue's) holds with margin;
+    // Tolerances: clarabel's gap tolerance is 1e-10, so 1e-6 (asked) holds with margin;
     // the polished burns reach dc* to round-off (1e-7 asked).
     let (cw, c0, c1) = example();
     let sol =
@@ -162,7 +127,7 @@ fn the_optimum_does_not_depend_on_the_scaling_of_the_constants() {
     let (c0n, c1n) = (c0.component_mul(&norm.scale), c1.component_mul(&norm.scale));
     let normed = plan_impulsive(&norm, &c0n, &c1n, &opts).unwrap();
     for sol in [&other, &normed] {
-        assert_relative_eq!(sol.cost_primal, base.cost_primal, max_relative = 1e-6);
+        assert_rel(sol.cost_primal, base.cost_primal, 1e-6);
         assert_eq!(sol.plan.count(), base.plan.count());
         for (a, b) in sol.plan.burns.iter().zip(&base.plan.burns) {
             assert_eq!(a.t, b.t);
@@ -173,7 +138,7 @@ fn the_optimum_does_not_depend_on_the_scaling_of_the_constants() {
     }
     // The CR3BP magnitude: the same problem with constants ~1e-6 (units scaled by 1e-6).
     let tiny = plan_impulsive(&cw, &(c0 * 1e-6), &(c1 * 1e-6), &opts).unwrap();
-    assert_relative_eq!(tiny.cost_primal, base.cost_primal * 1e-6, max_relative = 1e-6);
+    assert_rel(tiny.cost_primal, base.cost_primal * 1e-6, 1e-6);
     assert!(tiny.plan.target_error() < 1e-7);
 }
 
@@ -188,7 +153,7 @@ fn explicit_times_cap_and_merge() {
     let mut opts = ImpulsiveOptions::on(example_times(&cw, 100));
     opts.max_dv = Some(1.5 * largest);
     let same = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
-    assert_relative_eq!(same.cost_primal, base.cost_primal, max_relative = 1e-6);
+    assert_rel(same.cost_primal, base.cost_primal, 1e-6);
     assert!(same.gap < 1e-6, "gap with an inactive cap {}", same.gap);
     opts.max_dv = Some(0.6 * largest);
     let capped = plan_impulsive(&cw, &c0, &c1, &opts).unwrap();
@@ -301,7 +266,7 @@ fn the_riccati_solution_is_spd_and_the_closed_loop_converges() {
         sol.predicted_cost,
         sol.delta_v
     );
-    assert_relative_eq!(sol.total_cost(), sol.predicted_cost, max_relative = 1e-6);
+    assert_rel(sol.total_cost(), sol.predicted_cost, 1e-6);
     assert!(dcf < 1e-2 * dc0, "closed loop did not converge: {dc0} -> {dcf}");
     // Bad weights are refused.
     let bad = LqrWeights { r: Mat3::zeros(), ..w };
@@ -369,7 +334,7 @@ fn the_working_set_method_finds_the_full_optimum() {
         "working set: {:.12e} in {} rounds on {} candidates; full: {:.12e}",
         ws.cost_primal, ws.rounds, ws.working_set, full.cost_primal
     );
-    assert_relative_eq!(ws.cost_primal, full.cost_primal, max_relative = 1e-6);
+    assert_rel(ws.cost_primal, full.cost_primal, 1e-6);
     assert!(ws.working_set < 1000 && full.working_set == 1000);
     assert!(ws.switching.iter().all(|&s| s <= 1.0 + 1e-8));
     assert!(ws.gap < 1e-6 && ws.plan.target_error() < 1e-7);
@@ -380,23 +345,13 @@ fn the_working_set_method_finds_the_full_optimum() {
 /// [t0 + 1590.6 s, t0 + 12724.7 s].
 mod keplerian {
     use super::*;
-    use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
+    use crate::common::{table1_chief, table1_delta};
+    use relmo::astro::elements::oe_diff::deputy_lvlh_at_epoch;
     use relmo::astro::kepler::Elements;
     use relmo::astro::modes::kepler::SphericalModes;
 
     fn setup() -> (Elements, Normalized<SphericalModes>, Vec6, Vec6, Vec<f64>) {
-        let chief = Elements::new(
-            8600.0,
-            0.2,
-            25f64.to_radians(),
-            0.0,
-            270.001f64.to_radians(),
-            90f64.to_radians(),
-        )
-        .unwrap();
-        let delta =
-            DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians())
-                .unwrap();
+        let (chief, delta) = (table1_chief(), table1_delta());
         let modes = Normalized::new(SphericalModes::new(&chief, MU, 0.0).unwrap()).unwrap();
         let x0 = deputy_lvlh_at_epoch(&TwoBody::new(MU), &chief, &delta).unwrap();
         let c0 = modes.constants(&x0, 0.0).unwrap();
@@ -480,33 +435,5 @@ mod keplerian {
         let best = best.unwrap();
         assert!(best.total_dv < tb.plan.total_dv());
         assert!(tb.plan.target_error() < 1e-9);
-    }
-}
-
-/// Tables 2-4 (CR3BP, Floquet modes of the L2 halos): the paper scripts run through the
-/// engine; their checks (burn times on the k T/16 grid, the burns' dv and the totals at the
-/// tolerances REPRO.md justifies, stated in each script's header) must all pass, and the
-/// time and total rows must be there.
-#[test]
-fn tables_2_to_4_burn_times_and_totals() {
-    use relmo::script::{Relmo, Settings};
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/burnett_schaub");
-    let out = std::env::temp_dir().join(format!("relmo-control-{}", std::process::id()));
-    for (script, table, burns) in [
-        ("table2_stable_halo_control.rhai", "Table 2", 3),
-        ("table3_unstable_halo_center.rhai", "Table 3", 5),
-        ("table4_unstable_halo_regulation.rhai", "Table 4", 6),
-    ] {
-        let relmo = Relmo::new(Settings { out_dir: out.clone(), ..Settings::default() });
-        let _ = relmo.run_file(&root.join(script)).unwrap_or_else(|e| panic!("{script}: {e}"));
-        let checks = relmo.checks();
-        let failed: Vec<_> = checks.iter().filter(|c| !c.ok()).map(|c| c.line()).collect();
-        assert!(failed.is_empty(), "{script}: {failed:?}");
-        for k in 1..=burns {
-            let label = format!("{table} tau{k}");
-            assert!(checks.iter().any(|c| c.label == label), "{script}: no row {label}");
-        }
-        assert!(checks.iter().any(|c| c.label == format!("{table} total dv / alpha")));
-        assert!(checks.iter().any(|c| c.label == format!("{table}: number of burns")));
     }
 }

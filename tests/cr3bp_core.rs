@@ -1,8 +1,9 @@
 //! CR3BP core: libration points, the rotating-frame dynamics and its STM, the Elliott & Bosanac
 //! LVLH frame (Eq. 7-13) and relative dynamics (Eq. 15-19), checked on a stable northern L2
-//! halo (T = 9.504 d, Earth-Moon) found by a minimal symmetric-orbit corrector below.
+//! halo (T = 9.504 d, Earth-Moon) corrected by `periodic::corrector` (`common::stable_l2_halo`).
 
-use nalgebra::{SMatrix, SVector};
+use crate::common::stable_l2_halo;
+use nalgebra::SVector;
 use relmo::astro::constants::{cr3bp_system, EARTH_MOON, SUN_EARTH};
 use relmo::astro::dynamics::cr3bp::{Cr3bp, Cr3bpModel};
 use relmo::astro::dynamics::cr3bp_relative::{Cr3bpRelative, Vec12};
@@ -54,49 +55,6 @@ fn cr3bp_rhs(c: &Cr3bp) -> impl Fn(f64, &Vec6, &mut Vec6) + '_ {
 fn stm_flow(c: &Cr3bp, x0: Vec6, t1: f64, tol: f64) -> (Vec6, Mat6) {
     let tr = integrate::propagate_stm(c, 0.0, x0, t1, &opts(tol)).unwrap();
     (tr.final_state(), tr.final_stm())
-}
-
-// ---------------------------------------------------------------------------------------------
-// Minimal symmetric periodic-orbit corrector (test only): the state starts on the xz-plane with
-// (y, xdot, zdot) = 0; at the fixed half period T/2 the same three must vanish (perpendicular
-// crossing). Newton on (x0, z0, ydot0).
-
-/// Earth-Moon period of the stable northern L2 halo, TU (9.504 d with TU = 375190.25 s).
-fn halo_period() -> f64 {
-    9.504 * 86_400.0 / EARTH_MOON.tu
-}
-
-fn correct_symmetric(c: &Cr3bp, mut x0: Vec6, period: f64) -> Vec6 {
-    for it in 0..30 {
-        let (xf, phi) = stm_flow(c, x0, 0.5 * period, 1e-13);
-        let res = Vec3::new(xf[1], xf[3], xf[5]);
-        if res.norm() < 1e-12 {
-            return x0;
-        }
-        let mut jac = Mat3::zeros();
-        for (i, &row) in [1usize, 3, 5].iter().enumerate() {
-            for (j, &col) in [0usize, 2, 4].iter().enumerate() {
-                jac[(i, j)] = phi[(row, col)];
-            }
-        }
-        let d = jac.lu().solve(&res).expect("corrector Jacobian singular");
-        x0[0] -= d[0];
-        x0[2] -= d[1];
-        x0[4] -= d[2];
-        assert!(it < 29, "corrector did not converge, residual {:e}", res.norm());
-    }
-    x0
-}
-
-/// The stable northern L2 halo at apolune, T = 9.504 d (cached per test binary).
-fn stable_halo() -> (Vec6, f64) {
-    use std::sync::OnceLock;
-    static HALO: OnceLock<(Vec6, f64)> = OnceLock::new();
-    *HALO.get_or_init(|| {
-        let t = halo_period();
-        let guess = Vec6::new(1.0701, 0.0, 0.2016, 0.0, -0.18604, 0.0);
-        (correct_symmetric(&em(), guess, t), t)
-    })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -179,7 +137,7 @@ fn rotating_symplectic_form() -> Mat6 {
 
 #[test]
 fn stable_halo_has_all_monodromy_eigenvalues_on_the_unit_circle() {
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     println!(
         "stable northern L2 halo: x0 = {:.15?}, T = {t:.15} TU = {:.6} d",
         x0.as_slice(),
@@ -207,7 +165,7 @@ fn stable_halo_has_all_monodromy_eigenvalues_on_the_unit_circle() {
 fn jacobi_constant_is_conserved_over_one_period() {
     // 1e-12: DOP853 at rtol = atol = 1e-13 keeps C to a few 1e-13 over one stable period.
     let c = em();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let c0 = c.jacobi(&x0);
     let sol = integrate::propagate(&c, 0.0, x0, t, &opts(1e-13)).unwrap();
     let mut worst: f64 = 0.0;
@@ -222,7 +180,7 @@ fn jacobi_constant_is_conserved_over_one_period() {
 #[test]
 fn stm_is_symplectic_and_matches_central_differences() {
     let c = em();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let j = rotating_symplectic_form();
     let tr = integrate::propagate_stm(&c, 0.0, x0, t, &opts(1e-13)).unwrap();
     let mut worst: f64 = 0.0;
@@ -284,7 +242,7 @@ fn lvlh_kinematics_match_finite_differences_along_the_halo() {
     // near perilune at h = 1e-3, hence the smaller step; states from separate flows at
     // tolerance 1e-14, noise ~1e-14 / h).
     let c = em();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let h = 2.5e-4;
     let mut worst = [0.0f64; 8];
     let mut printed_eq11_err: f64 = 0.0;
@@ -344,7 +302,7 @@ fn lvlh_kinematics_match_finite_differences_along_the_halo() {
 fn chaser_state_round_trips_through_the_lvlh_state() {
     // Round trip to 1e-12 (relative to the state, round-off of two 3x3 rotations).
     let c = em();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let mut worst: f64 = 0.0;
     for k in 0..8 {
         let xt = flow(cr3bp_rhs(&c), 0.0, x0, t * k as f64 / 8.0, 1e-12);
@@ -371,7 +329,7 @@ fn nonlinear_relative_eom_matches_two_propagated_spacecraft() {
     // into the LVLH frame; the E&B 12-state system integrated at 1e-14 as well.
     let c = em();
     let rel = Cr3bpRelative::new(MU).unwrap();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let lu = EARTH_MOON.lu;
     let xc0 = x0 + Vec6::new(30.0 / lu, -25.0 / lu, 30.0 / lu, 1e-5, -5e-6, 8e-6);
     let f0 = Cr3bpLvlh::new(&c, &x0).unwrap();
@@ -407,7 +365,7 @@ fn plant_matches_finite_differences_of_the_relative_rhs() {
     // q; truncation 1e-14 |q'''|, round-off ~1e-16 / 1e-7 of O(1) terms).
     let c = em();
     let rel = Cr3bpRelative::new(MU).unwrap();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let mut worst: f64 = 0.0;
     for k in 0..8 {
         let xt = flow(cr3bp_rhs(&c), 0.0, x0, t * k as f64 / 8.0, 1e-12);
@@ -436,7 +394,7 @@ fn linear_relative_stm_matches_the_rotating_stm_mapped_to_lvlh() {
     // rotating-frame STM mapped with the exact linear map T(t): Phi_q = T(t) Phi_rot T(0)^-1.
     let c = em();
     let rel = Cr3bpRelative::new(MU).unwrap();
-    let (x0, t) = stable_halo();
+    let (x0, t) = stable_l2_halo();
     let lin = rel.propagate_stm(0.0, x0, t, &opts(1e-13)).unwrap();
     let rot = integrate::propagate_stm(&c, 0.0, x0, t, &opts(1e-13)).unwrap();
     let t0_inv = Cr3bpLvlh::new(&c, &x0).unwrap().lvlh_to_rotating();
@@ -464,7 +422,7 @@ fn relative_rhs_stacks_the_target_and_eq_15_and_is_autonomous() {
     // The 12-state RHS is the 6-state target RHS stacked over Eq. 15-16 (used with `solve`).
     let c = em();
     let rel = Cr3bpRelative::new(MU).unwrap();
-    let (x0, _) = stable_halo();
+    let (x0, _) = stable_l2_halo();
     let q = Vec6::new(1e-4, 2e-5, -3e-5, 1e-4, 0.0, 2e-4);
     let mut x = Vec12::zeros();
     x.fixed_rows_mut::<6>(0).copy_from(&x0);
@@ -538,5 +496,4 @@ fn systems_convert_units_and_reject_bad_parameters() {
     let radial = Vec6::new(1.0 - MU + r.x, r.y, r.z, v.x, v.y, v.z);
     assert!(matches!(Cr3bpLvlh::new(&c, &radial), Err(Error::Singular { .. })));
     assert!(Cr3bpLvlh::new(&c, &Vec6::repeat(f64::NAN)).is_err());
-    let _ = SMatrix::<f64, 1, 1>::zeros();
 }

@@ -3,38 +3,25 @@
 //! closure, P(T) = I, modes against the STM, Lambda against the monodromy, and the same
 //! periodic-chief interface on a Keplerian chief.
 
-use relmo::astro::dynamics::cr3bp::Cr3bpModel;
+use crate::common::{dros, earth_moon, l2_north_halos, table1_chief};
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::floquet::{
     matrix_log, monodromy, LyapunovFloquet, NumericalChief, PeriodicChief,
 };
 use relmo::astro::integrate::{propagate_stm, Options};
-use relmo::astro::kepler::Elements;
 use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
 use relmo::astro::modes::{FundamentalSolutions, ModeKind};
 use relmo::astro::periodic::corrector::{correct, Constraint, CorrectorOptions, Unknowns};
-use relmo::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
+use relmo::astro::periodic::families::{Family, FamilyOptions, Selector};
 use relmo::astro::periodic::PeriodicOrbit;
 use relmo::astro::{Error, Mat6, Vec6};
 use std::sync::OnceLock;
-
-fn em() -> Cr3bpModel {
-    Cr3bpModel::by_name("earth-moon").unwrap()
-}
-
-/// The northern L2 halo family (built once per test binary).
-fn l2_north() -> &'static Family {
-    static F: OnceLock<Family> = OnceLock::new();
-    F.get_or_init(|| {
-        Family::halo(em(), 2, Branch::North, &FamilyOptions::default(), |_, _| {}).unwrap()
-    })
-}
 
 /// The stable halo with omega1 = 1.2511 (REPRO.md: T = 9.5044 d).
 fn stable_halo() -> &'static PeriodicOrbit {
     static O: OnceLock<PeriodicOrbit> = OnceLock::new();
     O.get_or_init(|| {
-        l2_north().select(&Selector::Frequency { value: 1.2511, index: 0 }, None).unwrap()
+        l2_north_halos().select(&Selector::Frequency { value: 1.2511, index: 0 }, None).unwrap()
     })
 }
 
@@ -42,7 +29,7 @@ fn stable_halo() -> &'static PeriodicOrbit {
 fn unstable_halo() -> &'static PeriodicOrbit {
     static O: OnceLock<PeriodicOrbit> = OnceLock::new();
     O.get_or_init(|| {
-        l2_north().select(&Selector::Frequency { value: 0.1288, index: 0 }, None).unwrap()
+        l2_north_halos().select(&Selector::Frequency { value: 0.1288, index: 0 }, None).unwrap()
     })
 }
 
@@ -73,10 +60,12 @@ fn stable_halo_selected_by_omega1_has_the_printed_omega2_and_period() {
     assert_eq!(round(o.period_days(), 3), 9.504, "T = {} d", o.period_days());
     assert!(o.state0[2] > 0.0 && o.state0[0] > 1.0, "northern halo at apolune: {:?}", o.state0);
     // At exactly 9.504 d omega1 = 1.2516 (REPRO.md): the printed period is rounded.
-    let exact = l2_north().select(&Selector::Period(em().days_to_tu(9.504)), None).unwrap();
+    let exact =
+        l2_north_halos().select(&Selector::Period(earth_moon().days_to_tu(9.504)), None).unwrap();
     let we = FloquetModes::new(&exact, &FloquetOptions::default()).unwrap().frequencies();
     assert_eq!(round(we[0], 4), 1.2516);
-    // The colleague's state at exactly 9.504 d (tests/cr3bp_core.rs), to the corrector's tolerance.
+    // The state at exactly 9.504 d (`common::stable_l2_halo`, 15 digits), to the corrector's
+    // tolerance.
     let x = Vec6::new(1.070065584137696, 0.0, 0.201560570477268, 0.0, -0.186035812031924, 0.0);
     assert!((exact.state0 - x).amax() < 1e-9, "{:?}", exact.state0 - x);
 }
@@ -146,15 +135,18 @@ fn corrected_orbits_close_after_one_period() {
     for o in [stable_halo(), unstable_halo()] {
         assert!(o.closure < 1e-10, "closure {:e} (T = {} d)", o.closure, o.period_days());
     }
-    let e = em();
+    let e = earth_moon();
     for (name, o) in [
         (
             "southern NRHO 6.1 d",
-            l2_north().mirrored().select(&Selector::Period(e.days_to_tu(6.1)), None).unwrap(),
+            l2_north_halos().mirrored().select(&Selector::Period(e.days_to_tu(6.1)), None).unwrap(),
         ),
         (
             "southern halo 14.45 d",
-            l2_north().mirrored().select(&Selector::Period(e.days_to_tu(14.45)), None).unwrap(),
+            l2_north_halos()
+                .mirrored()
+                .select(&Selector::Period(e.days_to_tu(14.45)), None)
+                .unwrap(),
         ),
     ] {
         assert!(o.closure < 1e-10, "{name}: closure {:e}", o.closure);
@@ -164,9 +156,8 @@ fn corrected_orbits_close_after_one_period() {
 
 #[test]
 fn dro_of_4_8_days_starts_between_l1_and_the_moon() {
-    let e = em();
-    let fam = Family::dro(e, &FamilyOptions::default(), |_, _| {}).unwrap();
-    let o = fam.select(&Selector::Period(e.days_to_tu(4.8)), None).unwrap();
+    let e = earth_moon();
+    let o = dros().select(&Selector::Period(e.days_to_tu(4.8)), None).unwrap();
     let l1 = e.dynamics.collinear_point(1).unwrap().x;
     assert!(o.state0[0] > l1 && o.state0[0] < 1.0 - e.mu() && o.state0[4] > 0.0, "{:?}", o.state0);
     assert!(o.closure < 1e-10 && (o.period_days() - 4.8).abs() < 1e-9);
@@ -250,15 +241,7 @@ fn psi_serves_240_orbits_from_one_period() {
 fn keplerian_chief_shares_the_periodic_chief_interface() {
     // Table 1 chief of B&S in the two-body model (inertial frame), propagated numerically.
     let two = TwoBody::earth();
-    let el = Elements::new(
-        8600.0,
-        0.2,
-        25f64.to_radians(),
-        0.0,
-        270.001f64.to_radians(),
-        90f64.to_radians(),
-    )
-    .unwrap();
+    let el = table1_chief();
     let period = el.period(two.mu);
     let chief = NumericalChief { model: two, x0: el.to_state(two.mu), t0: 0.0, period };
     let mono = monodromy(&chief, &Options::default()).unwrap();
@@ -293,7 +276,7 @@ fn keplerian_chief_shares_the_periodic_chief_interface() {
 
 #[test]
 fn non_convergence_names_iterations_and_residual() {
-    let e = em();
+    let e = earth_moon();
     let guess = Unknowns::new(1.07, 0.21, -0.17, 1.1);
     let opts = CorrectorOptions { max_iterations: 2, ..Default::default() };
     let err = correct(&e.dynamics, guess, false, &Constraint::Period(2.1886), &opts).unwrap_err();
@@ -304,17 +287,21 @@ fn non_convergence_names_iterations_and_residual() {
 
 #[test]
 fn a_request_outside_the_family_states_the_range() {
-    let err =
-        l2_north().select(&Selector::Period(em().days_to_tu(20.0)), None).unwrap_err().to_string();
+    let err = l2_north_halos()
+        .select(&Selector::Period(earth_moon().days_to_tu(20.0)), None)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("spans periods") && err.contains(" d)"), "{err}");
 }
 
 #[test]
 fn a_guess_is_corrected_as_given() {
     let x = Vec6::new(1.0701, 0.0, 0.2016, 0.0, -0.18604, 0.0);
-    let o = PeriodicOrbit::correct_guess(em(), &x, 2.1886, &CorrectorOptions::default()).unwrap();
+    let o = PeriodicOrbit::correct_guess(earth_moon(), &x, 2.1886, &CorrectorOptions::default())
+        .unwrap();
     assert!((o.period - 2.1886).abs() < 1e-12 && o.closure < 1e-10);
     assert!((o.state0 - x).amax() < 1e-3);
     let bad = Vec6::new(1.0701, 0.01, 0.2016, 0.0, -0.18604, 0.0);
-    assert!(PeriodicOrbit::correct_guess(em(), &bad, 2.1886, &CorrectorOptions::default()).is_err());
+    assert!(PeriodicOrbit::correct_guess(earth_moon(), &bad, 2.1886, &CorrectorOptions::default())
+        .is_err());
 }

@@ -1,82 +1,31 @@
 //! Elliott & Bosanac geometric relative elements and single-shooting transfers: round trips,
 //! sign checks, element rates along linear quasi-periodic motion, Jacobians, Examples 1 and 2.
 
+use crate::common::{dros, earth_moon, eb_example1, eb_example2, km, l2_south_halos};
 use nalgebra::Complex;
-use relmo::astro::dynamics::cr3bp::Cr3bpModel;
+use relmo::astro::control::shooting::{self, JacobianMethod, Quantity};
 use relmo::astro::dynamics::cr3bp_relative::Cr3bpRelative;
-use relmo::astro::elements::geometric::{
-    Axis, ElementSet, GeometricElements, ModeChoice, Nonsingular,
-};
+use relmo::astro::elements::geometric::{Axis, ElementSet, GeometricElements, ModeChoice};
 use relmo::astro::integrate::Options;
-use relmo::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
+use relmo::astro::periodic::families::Selector;
 use relmo::astro::periodic::PeriodicOrbit;
 use relmo::astro::{Mat6, Vec6};
-use std::sync::OnceLock;
 
 // ---------------------------------------------------------------------------------------------
-// The example orbits from the periodic-orbit families (built once per test binary).
-
-fn model() -> Cr3bpModel {
-    Cr3bpModel::by_name("earth-moon").unwrap()
-}
-
-fn halo_family() -> &'static Family {
-    static F: OnceLock<Family> = OnceLock::new();
-    F.get_or_init(|| {
-        Family::halo(model(), 2, Branch::South, &FamilyOptions::default(), |_, _| {}).unwrap()
-    })
-}
-
-fn dro_family() -> &'static Family {
-    static F: OnceLock<Family> = OnceLock::new();
-    F.get_or_init(|| Family::dro(model(), &FamilyOptions::default(), |_, _| {}).unwrap())
-}
+// The example orbits from the periodic-orbit families (`common`, built once per binary).
 
 /// The southern L2 halo of period `days` (epoch at apolune).
 fn southern_halo(days: f64) -> PeriodicOrbit {
-    halo_family().select(&Selector::Period(model().days_to_tu(days)), None).unwrap()
+    l2_south_halos().select(&Selector::Period(earth_moon().days_to_tu(days)), None).unwrap()
 }
 
 /// The DRO of period `days` (epoch on the x axis between L1 and the Moon, ydot > 0).
 fn dro(days: f64) -> PeriodicOrbit {
-    dro_family().select(&Selector::Period(model().days_to_tu(days)), None).unwrap()
+    dros().select(&Selector::Period(earth_moon().days_to_tu(days)), None).unwrap()
 }
 
 fn elements_of(orbit: &PeriodicOrbit, choice: ModeChoice) -> GeometricElements {
     GeometricElements::new(orbit, choice).unwrap()
-}
-
-fn km(x: f64) -> f64 {
-    x / model().lu()
-}
-
-// ---------------------------------------------------------------------------------------------
-
-use relmo::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem};
-
-fn example1(period: f64) -> ShootingProblem {
-    let tof = 0.1 * period;
-    let dep = ElementSet { eps: km(20.0), ..Default::default() }.to_nonsingular();
-    ShootingProblem::new(
-        0.0,
-        tof,
-        dep,
-        vec![Quantity::HDot, Quantity::EpsDot, Quantity::ThetaDot],
-        vec![0.0, (km(5.0) - km(20.0)) / tof, 0.0],
-        vec![(Quantity::H, 0.0), (Quantity::Eps, km(5.0)), (Quantity::EpsDot, 0.0)],
-    )
-}
-
-fn example2(period: f64) -> ShootingProblem {
-    let tof = 0.5 * period;
-    ShootingProblem::new(
-        0.0,
-        tof,
-        Nonsingular::default(),
-        vec![Quantity::HDot, Quantity::AlphaDot, Quantity::BetaDot],
-        vec![0.0, km(30.0) / tof, 0.0],
-        vec![(Quantity::H, 0.0), (Quantity::Eps, km(30.0)), (Quantity::EpsDot, 0.0)],
-    )
 }
 
 /// The three example orbits of E&B with their element sets (NRHO 6.1 d, L2 southern halo
@@ -250,7 +199,7 @@ fn analytic_and_finite_difference_jacobians_agree() {
     // the agreement is ~1e-6). Budget 1e-6 relative (Frobenius).
     let h = southern_halo(14.47);
     let ge = elements_of(&h, ModeChoice::Default);
-    let p = example1(h.period);
+    let p = eb_example1(h.period);
     for v in [p.guess.clone(), vec![1e-5, -1e-4, 0.02]] {
         let (a, fd) = shooting::jacobians(&ge, &p, &v, 1e-4).unwrap();
         let rel = (&a - &fd).norm() / a.norm();
@@ -259,7 +208,7 @@ fn analytic_and_finite_difference_jacobians_agree() {
     }
     let d = dro(4.77);
     let ge = elements_of(&d, ModeChoice::InPlane);
-    let p = example2(d.period);
+    let p = eb_example2(d.period);
     let (a, fd) = shooting::jacobians(&ge, &p, &[1e-6, 2e-4, -3e-5], 1e-4).unwrap();
     let rel = (&a - &fd).norm() / a.norm();
     println!("ex2 jacobian rel diff {rel:e}");
@@ -267,7 +216,7 @@ fn analytic_and_finite_difference_jacobians_agree() {
 }
 
 fn mps(x: f64) -> f64 {
-    x * model().vu() * 1000.0
+    x * earth_moon().vu() * 1000.0
 }
 
 /// Round to the printed digits (m/s, 3 decimals).
@@ -283,7 +232,7 @@ fn example1_halo_reconfiguration_costs_0_289_mps() {
         let h = southern_halo(days);
         let ge = elements_of(&h, ModeChoice::Default);
         for jm in [JacobianMethod::default(), JacobianMethod::Stm] {
-            let mut p = example1(h.period);
+            let mut p = eb_example1(h.period);
             p.jacobian = jm;
             let tr = shooting::shoot(&ge, &p).unwrap();
             let (d1, d2) = (tr.plan.burns[0].dv.norm(), tr.plan.burns[1].dv.norm());
@@ -313,7 +262,7 @@ fn example2_dro_deployment_costs_0_190_mps() {
         let d = dro(days);
         let ge = elements_of(&d, ModeChoice::InPlane);
         for jm in [JacobianMethod::default(), JacobianMethod::Stm] {
-            let mut p = example2(d.period);
+            let mut p = eb_example2(d.period);
             p.jacobian = jm;
             let tr = shooting::shoot(&ge, &p).unwrap();
             let (d1, d2) = (tr.plan.burns[0].dv.norm(), tr.plan.burns[1].dv.norm());
@@ -336,14 +285,14 @@ fn non_convergence_reports_the_history() {
     let h = southern_halo(14.47);
     let ge = elements_of(&h, ModeChoice::Default);
     let th = h.period;
-    let mut p = example1(th);
+    let mut p = eb_example1(th);
     p.max_iterations = 1;
     let err = shooting::shoot(&ge, &p).unwrap_err();
     assert_eq!(err.history.len(), 2);
     let text = err.to_string();
     assert!(text.contains("did not converge") && text.contains("history"), "{text}");
     // Free position elements are rejected.
-    let mut p = example1(th);
+    let mut p = eb_example1(th);
     p.free[0] = Quantity::H;
     let text = shooting::shoot(&ge, &p).unwrap_err().to_string();
     assert!(text.contains("position element"), "{text}");
@@ -352,7 +301,7 @@ fn non_convergence_reports_the_history() {
 #[test]
 fn relative_jacobian_matches_finite_differences() {
     let h = southern_halo(14.47).state0;
-    let rel = Cr3bpRelative::new(model().mu()).unwrap();
+    let rel = Cr3bpRelative::new(earth_moon().mu()).unwrap();
     let q = Vec6::new(km(20.0), km(-5.0), km(3.0), 1e-4, 2e-4, -1e-4);
     let a = shooting::relative_jacobian(&rel, &h, &q);
     let mut fd = Mat6::zeros();
@@ -388,7 +337,7 @@ fn mode_choice_and_errors() {
     assert!((m.norm() - 1.0).abs() < 1e-9);
     // An orbit without an oscillatory mode: the unstable halo near the bifurcation (14.8 d)
     // has only real non-trivial multipliers? If not, a custom check with a bare monodromy.
-    let rel = Cr3bpRelative::new(model().mu()).unwrap();
+    let rel = Cr3bpRelative::new(earth_moon().mu()).unwrap();
     let stm =
         GeometricElements::one_period(&rel, &h.state0, h.period, &Options::default()).unwrap();
     let pairs = vec![(Complex::new(2.0, 0.0), relmo::astro::elements::geometric::CVec6::zeros())];

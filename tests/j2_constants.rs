@@ -1,6 +1,7 @@
 //! B&S Sec. II.B, III.A, IV.B (Eq. 29-33, 47-51; Fig. 10): modal constants as osculating
 //! states under J2, for the Table 1 chief and deputy over 3 unperturbed periods.
 
+use crate::common::{table1_chief, table1_delta};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::j2::J2Gravity;
 use relmo::astro::dynamics::relative::{plant_at, GravityModel};
@@ -16,15 +17,6 @@ use relmo::astro::perturb::{
 };
 use relmo::astro::{Result, Vec3, Vec6};
 
-fn chief() -> Elements {
-    Elements::new(8600.0, 0.2, 25f64.to_radians(), 0.0, 270.001f64.to_radians(), 90f64.to_radians())
-        .unwrap()
-}
-
-fn delta() -> DeltaElements {
-    DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians()).unwrap()
-}
-
 fn modes_about(el: &Elements, t0: f64) -> Result<Box<dyn FundamentalSolutions>> {
     Ok(Box::new(Normalized::new(SphericalModes::new(el, EARTH.mu, t0)?)?))
 }
@@ -32,12 +24,12 @@ fn modes_about(el: &Elements, t0: f64) -> Result<Box<dyn FundamentalSolutions>> 
 const FACTORY: &ModesFactory = &modes_about;
 
 fn period() -> f64 {
-    chief().period(EARTH.mu)
+    table1_chief().period(EARTH.mu)
 }
 
 /// The deputy of Table 1 in the LVLH frame of the chief under `g` (J2 adds omega_r).
 fn x0<G: GravityModel>(g: &G) -> Vec6 {
-    deputy_lvlh_at_epoch(g, &chief(), &delta()).unwrap()
+    deputy_lvlh_at_epoch(g, &table1_chief(), &table1_delta()).unwrap()
 }
 
 fn run<G: GravityModel + Dynamics>(
@@ -53,7 +45,7 @@ fn run<G: GravityModel + Dynamics>(
         reinit,
         opts: Options::with_tol(1e-13, 1e-13),
     };
-    history(g, &chief(), 0.0, x0, FACTORY, &spec).unwrap()
+    history(g, &table1_chief(), 0.0, x0, FACTORY, &spec).unwrap()
 }
 
 fn max_of(v: &Vec6) -> f64 {
@@ -62,7 +54,7 @@ fn max_of(v: &Vec6) -> f64 {
 
 #[test]
 fn reference_plant_is_the_two_body_plant_at_the_kepler_chief() {
-    let r = KeplerReference::new(&chief(), EARTH.mu, 0.0).unwrap();
+    let r = KeplerReference::new(&table1_chief(), EARTH.mu, 0.0).unwrap();
     for k in 0..7 {
         let t = k as f64 * 0.47 * period();
         let a = r.plant(t).unwrap();
@@ -82,9 +74,10 @@ fn constants_stay_constant_without_j2() {
     // c changes only through the integration error of the chief (rtol 1e-13).
     assert!(drift < 1e-10, "{drift:e}");
     // c-dot vanishes along the (integrated) Keplerian chief.
-    let m = modes_about(&chief(), 0.0).unwrap();
-    let reference = KeplerReference::new(&chief(), EARTH.mu, 0.0).unwrap();
-    let osc = Osculating::new(m.as_ref(), reference, &g, &chief().to_state(EARTH.mu)).unwrap();
+    let m = modes_about(&table1_chief(), 0.0).unwrap();
+    let reference = KeplerReference::new(&table1_chief(), EARTH.mu, 0.0).unwrap();
+    let osc =
+        Osculating::new(m.as_ref(), reference, &g, &table1_chief().to_state(EARTH.mu)).unwrap();
     let c0 = osc.constants0(&x).unwrap();
     let sol = osc.linear(&c0, 3.0 * period(), &Options::with_tol(1e-13, 1e-13), None).unwrap();
     let mut worst: f64 = 0.0;
@@ -113,9 +106,9 @@ fn eq30_agrees_with_the_linear_stm_about_the_j2_chief() {
 /// ((c_truth,J2 - c_truth,two-body), both from the same x0), and their largest difference.
 fn j2_effects(scale: f64) -> (ConstantsHistory, ConstantsHistory, f64) {
     let g = J2Gravity::earth();
-    let d = delta();
+    let d = table1_delta();
     let d = DeltaElements::new(0.0, d.de * scale, d.di * scale, 0.0, 0.0, d.df * scale).unwrap();
-    let x = deputy_lvlh_at_epoch(&g, &chief(), &d).unwrap();
+    let x = deputy_lvlh_at_epoch(&g, &table1_chief(), &d).unwrap();
     let lin = run(&g, &x, Model::Linear, vec![]);
     let truth = run(&g, &x, Model::Truth, vec![]);
     let kepler = run(&TwoBody::new(EARTH.mu), &x, Model::Truth, vec![]);
@@ -225,7 +218,8 @@ mod bindings {
         let x0 = chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) });";
 
     fn eval(code: &str) -> Result<String, String> {
-        let r = Relmo::new(Settings { out_dir: std::env::temp_dir(), ..Settings::default() });
+        let out = crate::common::scratch("j2");
+        let r = Relmo::new(Settings { out_dir: out.to_path_buf(), ..Settings::default() });
         r.eval("<t>", &mut Scope::new(), &format!("{SETUP} {code}"))
             .map(|v| r.show(&v))
             .map_err(|e| e.to_string())

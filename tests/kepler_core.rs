@@ -1,6 +1,7 @@
 //! Domain core: Keplerian elements, two-body and J2 gravity, LVLH frames, element differences
 //! and the linearised LVLH relative dynamics. Every tolerance states its reason.
 
+use crate::common::{fig2_chief, table1_chief, table1_delta};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::j2::J2Gravity;
 use relmo::astro::dynamics::relative::{plant_at, GravityModel};
@@ -21,20 +22,12 @@ fn deg(x: f64) -> f64 {
 /// The papers' chiefs (B&S Table 1 and Fig. 2) plus generic, near-circular and high-e orbits.
 fn chiefs() -> Vec<Elements> {
     vec![
-        Elements::new(8600.0, 0.2, deg(25.0), 0.0, deg(270.001), deg(90.0)).unwrap(),
-        Elements::new(12000.0, 0.4, deg(25.0), 0.0, deg(270.001), deg(90.0)).unwrap(),
+        table1_chief(),
+        fig2_chief(),
         Elements::new(7000.0, 0.01, deg(98.0), deg(40.0), deg(10.0), deg(200.0)).unwrap(),
         Elements::new(26000.0, 0.7, deg(63.4), deg(300.0), deg(270.0), deg(350.0)).unwrap(),
         Elements::new(42164.0, 0.05, deg(170.0), deg(120.0), deg(45.0), deg(3.0)).unwrap(),
     ]
-}
-
-fn table1_chief() -> Elements {
-    chiefs()[0]
-}
-
-fn table1_delta() -> DeltaElements {
-    DeltaElements::new(0.0, 0.0002, deg(0.02), 0.0, 0.0, deg(0.003)).unwrap()
 }
 
 fn rel(a: &Vec6, b: &Vec6) -> f64 {

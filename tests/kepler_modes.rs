@@ -2,6 +2,7 @@
 //! against the CW equations, the e -> 0 limit, the Table 1 constants, the linearisation error
 //! against the nonlinear deputy, and the script errors.
 
+use crate::common::{assert_rel, elements, fig2_chief, table1_chief, table1_delta};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::relative::propagate_lvlh_stm;
 use relmo::astro::dynamics::twobody::TwoBody;
@@ -16,26 +17,9 @@ use relmo::astro::{Mat6, Vec6};
 
 const MU: f64 = EARTH.mu;
 
-fn el(a: f64, e: f64, i: f64, raan: f64, argp: f64, f: f64) -> Elements {
-    Elements::new(a, e, i.to_radians(), raan.to_radians(), argp.to_radians(), f.to_radians())
-        .unwrap()
-}
-
-/// B&S Table 1 chief.
-fn table1() -> Elements {
-    el(8600.0, 0.2, 25.0, 0.0, 270.001, 90.0)
-}
-/// B&S Fig. 2 chief.
-fn fig2() -> Elements {
-    el(12000.0, 0.4, 25.0, 0.0, 270.001, 90.0)
-}
 /// A generic orientation and anomaly.
 fn generic() -> Elements {
-    el(9000.0, 0.3, 51.0, 40.0, 33.0, 140.0)
-}
-
-fn table1_delta() -> DeltaElements {
-    DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians()).unwrap()
+    elements(9000.0, 0.3, 51.0, 40.0, 33.0, 140.0)
 }
 
 /// Relative error of column j of `a` against `b`, velocities scaled by 1/n (same units as
@@ -80,7 +64,9 @@ fn stm_residual(modes: &dyn FundamentalSolutions, chief: &Elements) -> f64 {
 fn modes_satisfy_the_stm() {
     // Tolerance 1e-9 relative: the STM is integrated at 1e-13 over 1.5 orbits; the analytic
     // modes are exact up to round-off.
-    for (name, chief) in [("table1", table1()), ("fig2", fig2()), ("generic", generic())] {
+    for (name, chief) in
+        [("table1", table1_chief()), ("fig2", fig2_chief()), ("generic", generic())]
+    {
         let s = SphericalModes::new(&chief, MU, 0.0).unwrap();
         let c = CartesianModes::new(&chief, MU, 0.0).unwrap();
         let (rs, rc) = (stm_residual(&s, &chief), stm_residual(&c, &chief));
@@ -93,11 +79,11 @@ fn modes_satisfy_the_stm() {
 fn omega_270_exactly_is_regular() {
     // The q1 = 0 singularity of the printed Eq. 20b/20g is not in our partials: omega = 270 deg
     // exactly satisfies the STM and differs from 270.001 deg by O(1.7e-5 rad) (tolerance 1e-4).
-    let exact = el(8600.0, 0.2, 25.0, 0.0, 270.0, 90.0);
+    let exact = elements(8600.0, 0.2, 25.0, 0.0, 270.0, 90.0);
     let s = SphericalModes::new(&exact, MU, 0.0).unwrap();
     assert!(stm_residual(&s, &exact) < 1e-9);
     let a = Normalized::new(s).unwrap();
-    let b = Normalized::new(SphericalModes::new(&table1(), MU, 0.0).unwrap()).unwrap();
+    let b = Normalized::new(SphericalModes::new(&table1_chief(), MU, 0.0).unwrap()).unwrap();
     let n = exact.mean_motion(MU);
     for k in 0..20 {
         let t = a.period() * k as f64 / 20.0;
@@ -144,17 +130,47 @@ fn cw_modes_satisfy_the_cw_equations() {
     }
     // And they are the circular chief's exact linear motion: the integrated Keplerian LVLH STM
     // of an e = 0 chief maps psi(0) to psi(t) (1e-9 relative, as for the eccentric modes).
-    let chief = el(7000.0, 0.0, 40.0, 10.0, 0.0, 30.0);
+    let chief = elements(7000.0, 0.0, 40.0, 10.0, 0.0, 30.0);
     let cw = CwModes::new(chief.mean_motion(MU), 0.0).unwrap();
     let r = stm_residual(&cw, &chief);
     println!("CW vs circular Kepler STM: {r:.2e}");
     assert!(r < 1e-9);
+    // The first-order form Psi' = A Psi with the CW plant A, at the mean motion of a 7000 km
+    // orbit (central differences, step 1e-2 s: truncation ~1e-4 n^3 ~ 1e-14 in the entries,
+    // round-off ~1e-14 / 1e-2), and Eq. 16 as printed against the library's inverse.
+    let n = (MU / 7000f64.powi(3)).sqrt();
+    let cw = CwModes::new(n, 0.0).unwrap();
+    let mut a = Mat6::zeros();
+    a.fixed_view_mut::<3, 3>(0, 3).fill_with_identity();
+    a[(3, 0)] = 3.0 * n * n;
+    a[(3, 4)] = 2.0 * n;
+    a[(4, 3)] = -2.0 * n;
+    a[(5, 2)] = -n * n;
+    for &t in &[0.0, 1234.5, 7000.0] {
+        let h = 1e-2;
+        let d = (cw.psi(t + h).unwrap() - cw.psi(t - h).unwrap()) / (2.0 * h);
+        let err = (d - a * cw.psi(t).unwrap()).abs().max();
+        assert!(err < 1e-10, "Psi' - A Psi = {err:e} at t = {t}");
+    }
+    let x0 = Vec6::new(0.3, -1.2, 0.4, 1e-3, -2e-4, 5e-4);
+    let c = cw.constants(&x0, 0.0).unwrap();
+    let eq16 = Vec6::new(
+        x0[1] - 2.0 / n * x0[3],
+        -6.0 * n * x0[0] - 3.0 * x0[4],
+        3.0 * n * x0[0] + 2.0 * x0[4],
+        x0[3],
+        x0[5] / 2.0,
+        n / 2.0 * x0[2],
+    );
+    for k in 0..6 {
+        assert_rel(c[k], eq16[k], 1e-12);
+    }
 }
 
 /// max over t in [0, 1.5 T] of the column error of the spherical modes against the CW modes
 /// mapped by the constant K = Psi_cw(0)^-1 Psi_s(0).
 fn cw_span_error(e: f64) -> f64 {
-    let chief = el(7000.0, e, 40.0, 10.0, 20.0, 90.0);
+    let chief = elements(7000.0, e, 40.0, 10.0, 20.0, 90.0);
     let s = SphericalModes::new(&chief, MU, 0.0).unwrap();
     let cw = CwModes::new(chief.mean_motion(MU), 0.0).unwrap();
     let k = cw.psi(0.0).unwrap().lu().solve(&s.psi(0.0).unwrap()).unwrap();
@@ -184,8 +200,8 @@ fn spherical_modes_span_the_cw_space_as_e_goes_to_0() {
 fn the_jordan_form_of_eq17_holds_with_the_printed_v5() {
     // psi_6(theta) - (theta - theta0) psi_5(theta) is 2 pi-periodic in theta (unnormalised
     // modes with Eq. 23's v5 scale): compare t and t + T (1e-9 relative).
-    let s = SphericalModes::new(&table1(), MU, 0.0).unwrap();
-    let km = KeplerRelative::new(&table1(), MU, 0.0).unwrap();
+    let s = SphericalModes::new(&table1_chief(), MU, 0.0).unwrap();
+    let km = KeplerRelative::new(&table1_chief(), MU, 0.0).unwrap();
     let (th0, period) = (km.argument_of_latitude(0.0).unwrap(), s.period());
     let per = |t: f64| {
         let p = s.psi(t).unwrap();
@@ -203,7 +219,7 @@ fn the_jordan_form_of_eq17_holds_with_the_printed_v5() {
 fn normalised_modes_reach_one_over_one_orbit() {
     // Eq. 26: each mode's largest position norm over [t0, t0 + T] is 1 (dense check on 4000
     // points: <= 1 + 1e-9, >= 1 - 1e-5 since the grid may miss the peak by (pi/4000)^2).
-    for chief in [table1(), fig2(), generic()] {
+    for chief in [table1_chief(), fig2_chief(), generic()] {
         let m = Normalized::new(SphericalModes::new(&chief, MU, 0.0).unwrap()).unwrap();
         let mut best = [0.0f64; 6];
         for k in 0..=4000 {
@@ -223,7 +239,7 @@ fn fig2_geometry() {
     // B&S Fig. 2 prose: mode 1 is a line in y (x = 0), mode 5 an offset circle whose radius over
     // centre distance is e, and mode 1 spans the same |y| bounds as the circle.
     let e = 0.4;
-    let m = Normalized::new(SphericalModes::new(&fig2(), MU, 0.0).unwrap()).unwrap();
+    let m = Normalized::new(SphericalModes::new(&fig2_chief(), MU, 0.0).unwrap()).unwrap();
     let (mut y1, mut y5, mut x1) = (vec![], vec![], 0.0f64);
     let mut pts5 = vec![];
     for k in 0..=2000 {
@@ -258,7 +274,7 @@ fn fig2_geometry() {
 
 #[test]
 fn table1_constants() {
-    let chief = table1();
+    let chief = table1_chief();
     let modes = Normalized::new(SphericalModes::new(&chief, MU, 0.0).unwrap()).unwrap();
     let x0 = deputy_lvlh_at_epoch(&TwoBody::new(MU), &chief, &table1_delta()).unwrap();
     let c = modes.constants(&x0, 0.0).unwrap();
@@ -295,7 +311,7 @@ fn psi_c_matches_the_nonlinear_deputy_to_second_order() {
     // separation. Measured: 14.4 m at most over the orbit for a largest separation of 6.5 km
     // (about rho^2 / (3 r_p)); halving the delta elements quarters it (ratio 4.000). Bound
     // asserted: 16 m, and the ratio 4 +- 0.2.
-    let chief = table1();
+    let chief = table1_chief();
     let modes = Normalized::new(SphericalModes::new(&chief, MU, 0.0).unwrap()).unwrap();
     let err = |h: f64| {
         let d = table1_delta();

@@ -1,6 +1,7 @@
 //! SVG figures: what the files contain, equal aspect, 3D and grids, errors, atomic
 //! writes, and `plot(#{...})` through the engine.
 
+use crate::common::{scratch, Scratch};
 use relmo::plot::{
     render_svg, resolve_in, write_svg, Figure2d, Figure3d, Grid, LineStyle, MarkerShape, Markers,
     PlotError, Series, VLine,
@@ -9,29 +10,9 @@ use relmo::script::{Relmo, Settings};
 use rhai::Scope;
 use std::path::{Path, PathBuf};
 
-/// A fresh folder per test, removed when the test passes (set `RELMO_KEEP_PLOTS=1` to keep
-/// the figures and look at them).
-struct Tmp(PathBuf);
-
-impl Drop for Tmp {
-    fn drop(&mut self) {
-        if std::env::var_os("RELMO_KEEP_PLOTS").is_none() && !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
-impl std::ops::Deref for Tmp {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-fn tmp(name: &str) -> Tmp {
-    let dir = std::env::temp_dir().join(format!("relmo-plot-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    Tmp(dir)
+/// A folder inside a fresh scratch folder, not created yet (the writers create it on demand).
+fn out_dir(scratch: &Scratch) -> PathBuf {
+    scratch.join("out")
 }
 
 fn files_in(dir: &Path) -> Vec<String> {
@@ -89,7 +70,8 @@ fn polylines(svg: &str, color: &str) -> Vec<Vec<(f64, f64)>> {
 
 #[test]
 fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
-    let dir = tmp("fig2d");
+    let tmp = scratch("plot-fig2d");
+    let dir = out_dir(&tmp);
     let path = write_svg(&two_series_figure(), dir.join("fig.svg")).unwrap();
     assert_eq!(path, dir.join("fig.svg"));
     let svg = std::fs::read_to_string(&path).unwrap();
@@ -130,7 +112,8 @@ fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
 
 #[test]
 fn rewriting_replaces_the_file_atomically() {
-    let dir = tmp("rewrite");
+    let tmp = scratch("plot-rewrite");
+    let dir = out_dir(&tmp);
     let path = dir.join("fig.svg");
     write_svg(&two_series_figure(), &path).unwrap();
     let before = std::fs::read_to_string(&path).unwrap();
@@ -204,7 +187,8 @@ fn the_legend_avoids_the_data() {
 
 #[test]
 fn a_3d_figure_and_a_2x3_grid_are_written() {
-    let dir = tmp("fig3d");
+    let tmp = scratch("plot-fig3d");
+    let dir = out_dir(&tmp);
     let helix: Vec<[f64; 3]> = (0..500)
         .map(|i| {
             let t = i as f64 * 0.05;
@@ -279,7 +263,8 @@ fn nan_points_are_dropped_and_break_the_line() {
 
 #[test]
 fn bad_figures_give_the_documented_errors_and_write_nothing() {
-    let dir = tmp("errors");
+    let tmp = scratch("plot-errors");
+    let dir = out_dir(&tmp);
     let empty = Figure2d::new("Empty").series(Series::new(Vec::<[f64; 2]>::new()).label("nothing"));
     let err = write_svg(&empty, dir.join("a.svg")).unwrap_err();
     assert!(matches!(err, PlotError::Empty { .. }));
@@ -336,7 +321,8 @@ fn engine(dir: &Path) -> Relmo {
 
 #[test]
 fn plot_through_the_engine_writes_into_the_output_folder() {
-    let dir = tmp("engine");
+    let tmp = scratch("plot-engine");
+    let dir = out_dir(&tmp);
     let relmo = engine(&dir);
     let out = relmo
         .eval(
@@ -374,7 +360,8 @@ fn plot_through_the_engine_writes_into_the_output_folder() {
 
 #[test]
 fn plot_errors_are_positioned_and_name_the_problem() {
-    let dir = tmp("engine-errors");
+    let tmp = scratch("plot-engine-errors");
+    let dir = out_dir(&tmp);
     let relmo = engine(&dir);
     let run = |code: &str| relmo.eval("<t>", &mut Scope::new(), code).unwrap_err();
 

@@ -1,0 +1,18 @@
+//! The integration tests, one module per feature (one test binary: `cargo test --release`;
+//! one feature: `cargo test --release --test all control::`).
+
+mod common;
+
+mod cli;
+mod control;
+mod core_bindings;
+mod cr3bp_core;
+mod cr3bp_floquet;
+mod geometric_elements;
+mod integrate;
+mod j2_constants;
+mod kepler_core;
+mod kepler_modes;
+mod plot;
+mod script_basics;
+mod scripts;
