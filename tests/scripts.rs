@@ -1,14 +1,114 @@
-//! Every script in `scripts/` runs, writes into its own output folder, and passes its checks.
+//! Every script in `scripts/` is its own test (they run in parallel and fail by name): `relmo run`
+//! into a scratch folder exits 0 and every row of its closing check table is within tolerance.
+//! `every_script_has_a_test` fails when a script is added without a line below.
 
+use crate::common::scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn scripts(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    for e in entries.flatten() {
+/// One row of the check table: its label and whether it passed.
+struct Row {
+    label: String,
+    ok: bool,
+}
+
+/// Run `scripts/<path>` and return its check table, asserting success and that every row and
+/// the summary line agree.
+fn run(path: &str) -> Vec<Row> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(path);
+    let out_dir = scratch("script");
+    let out = Command::new(env!("CARGO_BIN_EXE_relmo"))
+        .arg("run")
+        .arg(&script)
+        .arg("--out")
+        .arg(&*out_dir)
+        .output()
+        .expect("relmo runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let report = || format!("{path}:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{path} failed ({}):\n{}", out.status, report());
+    let rows = check_table(&stdout).unwrap_or_else(|| panic!("no check table:\n{}", report()));
+    assert!(!rows.is_empty(), "no checks:\n{}", report());
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.ok).map(|r| r.label.as_str()).collect();
+    assert!(failed.is_empty(), "failed checks {failed:?}:\n{}", report());
+    let summary = format!("checks: {0} of {0} within tolerance", rows.len());
+    assert!(stdout.lines().any(|l| l == summary), "no line `{summary}`:\n{}", report());
+    rows
+}
+
+/// The rows between the table's `label | paper | ...` header and its `checks:` summary.
+fn check_table(stdout: &str) -> Option<Vec<Row>> {
+    let cells = |l: &str| l.split(" | ").map(str::trim).map(String::from).collect::<Vec<_>>();
+    let mut lines = stdout
+        .lines()
+        .skip_while(|l| cells(l)[..] != ["label", "paper", "relmo", "|diff|", "tol", "ok"]);
+    lines.next()?;
+    lines.next()?; // the rule
+    let rows = lines
+        .take_while(|l| !l.starts_with("checks: "))
+        .map(|l| {
+            let c = cells(l);
+            Row { label: c[0].clone(), ok: c.last().is_some_and(|x| x == "ok") }
+        })
+        .collect();
+    Some(rows)
+}
+
+/// B&S Tables 2-4: a row for every burn time tau_k, the total and the number of burns.
+fn burn_table(rows: &[Row], table: &str, burns: usize) {
+    let has = |label: &str| rows.iter().any(|r| r.label == label);
+    for k in 1..=burns {
+        assert!(has(&format!("{table} tau{k}")), "no row `{table} tau{k}`");
+    }
+    assert!(has(&format!("{table} total dv / alpha")), "no row `{table} total dv / alpha`");
+    assert!(has(&format!("{table}: number of burns")), "no row `{table}: number of burns`");
+}
+
+macro_rules! script_tests {
+    ($($name:ident: $path:literal $(=> burns($table:literal, $burns:literal))?;)*) => {
+        /// Every script with a test, relative to `scripts/`.
+        const SCRIPTS: &[&str] = &[$($path),*];
+        $(
+            #[test]
+            fn $name() {
+                let _rows = run($path);
+                $(burn_table(&_rows, $table, $burns);)?
+            }
+        )*
+    };
+}
+
+script_tests! {
+    tour: "tour.rhai";
+    bs_fig02_modes: "burnett_schaub/fig02_modes.rhai";
+    bs_fig03_drift: "burnett_schaub/fig03_drift.rhai";
+    bs_fig04_relative_orbit: "burnett_schaub/fig04_relative_orbit.rhai";
+    bs_fig05_06_decompositions: "burnett_schaub/fig05_06_decompositions.rhai";
+    bs_fig07_09_variations: "burnett_schaub/fig07_09_variations.rhai";
+    bs_fig10_j2_constants: "burnett_schaub/fig10_j2_constants.rhai";
+    bs_fig11_13_impulsive: "burnett_schaub/fig11_13_impulsive.rhai";
+    bs_fig14_stable_halo: "burnett_schaub/fig14_stable_halo.rhai";
+    bs_fig15_center_modes: "burnett_schaub/fig15_center_modes.rhai";
+    bs_fig17_unstable_halo: "burnett_schaub/fig17_unstable_halo.rhai";
+    bs_lqr_tracking: "burnett_schaub/lqr_tracking.rhai";
+    bs_table1_constants: "burnett_schaub/table1_constants.rhai";
+    bs_table2_stable_halo_control: "burnett_schaub/table2_stable_halo_control.rhai"
+        => burns("Table 2", 3);
+    bs_table3_unstable_halo_center: "burnett_schaub/table3_unstable_halo_center.rhai"
+        => burns("Table 3", 5);
+    bs_table4_unstable_halo_regulation: "burnett_schaub/table4_unstable_halo_regulation.rhai"
+        => burns("Table 4", 6);
+    eb_ex1_halo_reconfiguration: "elliott_bosanac/ex1_halo_reconfiguration.rhai";
+    eb_ex2_dro_deployment: "elliott_bosanac/ex2_dro_deployment.rhai";
+    eb_fig05_08_nrho_natural_motion: "elliott_bosanac/fig05_08_nrho_natural_motion.rhai";
+    families_earth_moon_l2_halo: "families/earth_moon_l2_halo.rhai";
+}
+
+fn rhai_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).expect("scripts/ is readable").flatten() {
         let p = e.path();
         if p.is_dir() {
-            scripts(&p, out);
+            rhai_files(&p, out);
         } else if p.extension().is_some_and(|x| x == "rhai") {
             out.push(p);
         }
@@ -16,30 +116,19 @@ fn scripts(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 #[test]
-fn every_script_runs_and_passes_its_checks() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut all = Vec::new();
-    scripts(&root.join("scripts"), &mut all);
-    all.sort();
-    assert!(all.iter().any(|p| p.ends_with("tour.rhai")), "the tour exists");
-    let out_dir = std::env::temp_dir().join(format!("relmo-scripts-{}", std::process::id()));
-    let mut failures = Vec::new();
-    for script in &all {
-        let out = Command::new(env!("CARGO_BIN_EXE_relmo"))
-            .arg("run")
-            .arg(script)
-            .arg("--out")
-            .arg(&out_dir)
-            .output()
-            .expect("relmo runs");
-        if !out.status.success() {
-            failures.push(format!(
-                "{}:\n{}\n{}",
-                script.display(),
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            ));
-        }
-    }
-    assert!(failures.is_empty(), "scripts failed:\n{}", failures.join("\n"));
+fn every_script_has_a_test() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts");
+    let mut found = Vec::new();
+    rhai_files(&root, &mut found);
+    let mut found: Vec<String> = found
+        .iter()
+        .map(|p| p.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/"))
+        .collect();
+    found.sort();
+    let mut listed: Vec<String> = SCRIPTS.iter().map(|s| s.to_string()).collect();
+    listed.sort();
+    let missing: Vec<&String> = found.iter().filter(|f| !listed.contains(f)).collect();
+    let stale: Vec<&String> = listed.iter().filter(|l| !found.contains(l)).collect();
+    assert!(missing.is_empty(), "scripts without a test in tests/scripts.rs: {missing:?}");
+    assert!(stale.is_empty(), "tests of scripts that do not exist: {stale:?}");
 }
