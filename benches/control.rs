@@ -1,4 +1,4 @@
-//! Maneuver-plan benchmarks (issue 6). Run with `cargo bench --bench control`.
+//! Maneuver-plan benchmarks. Run with `cargo bench --bench control`.
 //!
 //! The fuel-optimal impulsive plan (SOCP with clarabel, B_c at every candidate time, the
 //! certificate and the polish) on 100, 1000 and 10000 candidate times. Goal: 2 ms and 20 ms
@@ -8,13 +8,16 @@
 //! `plan_impulsive/cw/N` the same on the CW modes of B&S Eq. 15 (cheap Psi(t)), and
 //! `full_socp/N` one cone per candidate in a single clarabel solve (no working set).
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use relmo::astro::constants::EARTH;
 use relmo::astro::control::grid;
 use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
 use relmo::astro::control::two_burn::two_burn_scan;
 use relmo::astro::dynamics::twobody::TwoBody;
-use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
-use relmo::astro::kepler::Elements;
+use relmo::astro::elements::oe_diff::deputy_lvlh_at_epoch;
 use relmo::astro::modes::cw::CwModes;
 use relmo::astro::modes::kepler::SphericalModes;
 use relmo::astro::modes::{FundamentalSolutions, Normalized};
@@ -22,19 +25,9 @@ use relmo::astro::Vec6;
 use std::hint::black_box;
 
 fn impulsive(c: &mut Criterion) {
-    let chief = Elements::new(
-        8600.0,
-        0.2,
-        25f64.to_radians(),
-        0.0,
-        270.001f64.to_radians(),
-        90f64.to_radians(),
-    )
-    .expect("chief");
-    let delta =
-        DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians())
-            .expect("delta");
-    let mu = 398600.4418;
+    let chief = common::table1_chief();
+    let delta = common::table1_delta();
+    let mu = EARTH.mu;
     let kep = Normalized::new(SphericalModes::new(&chief, mu, 0.0).expect("modes")).expect("norm");
     let x0 = deputy_lvlh_at_epoch(&TwoBody::new(mu), &chief, &delta).expect("deputy");
     let kc0 = kep.constants(&x0, 0.0).expect("c0");
@@ -59,8 +52,7 @@ fn impulsive(c: &mut Criterion) {
     }
     group.finish();
 
-    let cw =
-        CwModes::new((398600.4418f64 / 8600f64.powi(3)).sqrt(), 0.0).expect("valid mean motion");
+    let cw = CwModes::new((EARTH.mu / 8600f64.powi(3)).sqrt(), 0.0).expect("valid mean motion");
     let n = cw.n;
     let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
     let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);

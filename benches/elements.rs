@@ -1,20 +1,20 @@
-//! Geometric relative elements and single shooting (issue 7, Elliott & Bosanac). Run with
+//! Geometric relative elements and single shooting (Elliott & Bosanac). Run with
 //! `cargo bench --bench elements`. Goals: one shooting solve per example under 20 ms; the
 //! two-revolution NRHO natural-motion run with 20001 element conversions under 50 ms.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use criterion::{criterion_group, criterion_main, Criterion};
-use relmo::astro::control::shooting::{shoot, JacobianMethod, Quantity, ShootingProblem};
-use relmo::astro::dynamics::cr3bp::Cr3bpModel;
-use relmo::astro::elements::geometric::{ElementSet, GeometricElements, ModeChoice, Nonsingular};
-use relmo::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
+use relmo::astro::control::shooting::{shoot, JacobianMethod};
+use relmo::astro::elements::geometric::{ElementSet, GeometricElements, ModeChoice};
+use relmo::astro::periodic::families::Selector;
 use std::hint::black_box;
 
 fn elements(c: &mut Criterion) {
-    let em = Cr3bpModel::by_name("earth-moon").expect("known system");
-    let km = |x: f64| x / em.lu();
-    let halos = Family::halo(em, 2, Branch::South, &FamilyOptions::default(), |_, _| {})
-        .expect("halo family");
-    let dros = Family::dro(em, &FamilyOptions::default(), |_, _| {}).expect("DRO family");
+    let em = common::earth_moon();
+    let km = common::km;
+    let (halos, dros) = (common::l2_south_halos(), common::dros());
     let nrho = halos.select(&Selector::Period(em.days_to_tu(6.1)), None).expect("NRHO");
     let halo = halos.select(&Selector::Period(em.days_to_tu(14.47)), None).expect("halo");
     let dro = dros.select(&Selector::Period(em.days_to_tu(4.77)), None).expect("DRO");
@@ -39,15 +39,7 @@ fn elements(c: &mut Criterion) {
 
     // Example 1: halo reconfiguration 20 km -> 5 km, TOF 0.1 T.
     let ge1 = GeometricElements::new(&halo, ModeChoice::Default).expect("halo elements");
-    let tof = 0.1 * halo.period;
-    let mut p1 = ShootingProblem::new(
-        0.0,
-        tof,
-        ElementSet { eps: km(20.0), ..Default::default() }.to_nonsingular(),
-        vec![Quantity::HDot, Quantity::EpsDot, Quantity::ThetaDot],
-        vec![0.0, (km(5.0) - km(20.0)) / tof, 0.0],
-        vec![(Quantity::H, 0.0), (Quantity::Eps, km(5.0)), (Quantity::EpsDot, 0.0)],
-    );
+    let mut p1 = common::eb_example1(halo.period);
     c.bench_function("Example 1 shooting solve (forward differences)", |b| {
         b.iter(|| shoot(&ge1, black_box(&p1)).expect("converges"))
     });
@@ -58,15 +50,7 @@ fn elements(c: &mut Criterion) {
 
     // Example 2: DRO deployment from the target to eps 30 km, TOF 0.5 T.
     let ge2 = GeometricElements::new(&dro, ModeChoice::InPlane).expect("DRO elements");
-    let tof = 0.5 * dro.period;
-    let mut p2 = ShootingProblem::new(
-        0.0,
-        tof,
-        Nonsingular::default(),
-        vec![Quantity::HDot, Quantity::AlphaDot, Quantity::BetaDot],
-        vec![0.0, km(30.0) / tof, 0.0],
-        vec![(Quantity::H, 0.0), (Quantity::Eps, km(30.0)), (Quantity::EpsDot, 0.0)],
-    );
+    let mut p2 = common::eb_example2(dro.period);
     c.bench_function("Example 2 shooting solve (forward differences)", |b| {
         b.iter(|| shoot(&ge2, black_box(&p2)).expect("converges"))
     });

@@ -1,33 +1,27 @@
-//! Keplerian mode benchmarks (issue 4). Run with `cargo bench --bench modes`.
+//! Keplerian mode benchmarks on the B&S Table 1 chief. Run with `cargo bench --bench modes`.
 //! Goal: modes + Eq. 26 normalisation for a new chief under 1 ms (a scipy version: 0.13 s).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::twobody::TwoBody;
-use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
-use relmo::astro::kepler::Elements;
+use relmo::astro::elements::oe_diff::deputy_lvlh_at_epoch;
 use relmo::astro::modes::kepler::SphericalModes;
 use relmo::astro::modes::{FundamentalSolutions, Normalized};
 use std::hint::black_box;
 
-/// The Table 1 chief of B&S.
-fn table1_chief() -> Elements {
-    Elements::new(8600.0, 0.2, 25f64.to_radians(), 0.0, 270.001f64.to_radians(), 90f64.to_radians())
-        .expect("valid elements")
-}
-
 fn modes(c: &mut Criterion) {
-    let chief = table1_chief();
+    let chief = common::table1_chief();
     c.bench_function("spherical modes + Eq. 26 normalisation (new chief)", |b| {
         b.iter(|| {
             Normalized::new(SphericalModes::new(black_box(&chief), EARTH.mu, 0.0).unwrap()).unwrap()
         })
     });
     let m = Normalized::new(SphericalModes::new(&chief, EARTH.mu, 0.0).unwrap()).unwrap();
-    let delta =
-        DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians())
-            .unwrap();
-    let x0 = deputy_lvlh_at_epoch(&TwoBody::new(EARTH.mu), &chief, &delta).unwrap();
+    let x0 =
+        deputy_lvlh_at_epoch(&TwoBody::new(EARTH.mu), &chief, &common::table1_delta()).unwrap();
     c.bench_function("modal constants of one state (epoch)", |b| {
         b.iter(|| m.constants(black_box(&x0), 0.0).unwrap())
     });

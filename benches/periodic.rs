@@ -1,37 +1,35 @@
-//! Periodic-orbit benchmarks (issue 5). Run with `cargo bench --bench periodic`.
+//! Periodic-orbit benchmarks: the monodromy, a fixed-period correction, the Floquet
+//! decomposition and a whole family. Run with `cargo bench --bench periodic`.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use relmo::astro::dynamics::cr3bp::Cr3bpModel;
 use relmo::astro::floquet::monodromy;
 use relmo::astro::integrate::Options;
 use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
-use relmo::astro::periodic::corrector::{correct, Constraint, CorrectorOptions, Unknowns};
+use relmo::astro::periodic::corrector::{correct, Constraint, CorrectorOptions};
 use relmo::astro::periodic::families::{Branch, Family, FamilyOptions};
 use relmo::astro::periodic::PeriodicOrbit;
-use relmo::astro::Vec6;
 use std::hint::black_box;
 
-/// The stable northern L2 halo of the B&S examples at exactly 9.504 d, at apolune.
-const HALO_X0: [f64; 6] = [1.070065584137696, 0.0, 0.201560570477268, 0.0, -0.186035812031924, 0.0];
-const HALO_T: f64 = 2.188611244561926;
-
 fn periodic(c: &mut Criterion) {
-    let em = Cr3bpModel::by_name("earth-moon").expect("known system");
-    let x0 = Vec6::from_row_slice(&HALO_X0);
-    let orbit = PeriodicOrbit::correct_guess(em, &x0, HALO_T, &CorrectorOptions::default())
+    let em = common::earth_moon();
+    let (x0, period) = common::stable_l2_halo();
+    let orbit = PeriodicOrbit::correct_guess(em, &x0, period, &CorrectorOptions::default())
         .expect("the halo corrects");
     c.bench_function("monodromy: L2 halo, one period, 42 states, 1e-12", |b| {
         b.iter(|| monodromy(black_box(&orbit), &Options::default()).expect("propagates"))
     });
     // The catalogue-style guess of DESIGN.md (5 digits), corrected at fixed period.
-    let guess = Unknowns::new(1.0701, 0.2016, -0.18604, 0.5 * 2.1886);
+    let guess = common::stable_l2_halo_guess();
     c.bench_function("fixed-period halo correction from a 5-digit guess", |b| {
         b.iter(|| {
             correct(
                 &em.dynamics,
                 black_box(guess),
                 false,
-                &Constraint::Period(2.1886),
+                &Constraint::Period(period),
                 &CorrectorOptions::default(),
             )
             .expect("converges")

@@ -1,10 +1,14 @@
-//! Osculating modal constants under J2 (issue 8). Run with `cargo bench --bench perturb`.
+//! Osculating modal constants under J2 (B&S Eq. 29-33, Table 1 chief and deputy). Run with
+//! `cargo bench --bench perturb`.
 //! Goal: J2 c(t) over 3 orbits with 1500 outputs under 10 ms (a scipy version: ~0.8 s).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::j2::J2Gravity;
-use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
+use relmo::astro::elements::oe_diff::deputy_lvlh_at_epoch;
 use relmo::astro::integrate::Options;
 use relmo::astro::kepler::Elements;
 use relmo::astro::modes::kepler::SphericalModes;
@@ -13,23 +17,14 @@ use relmo::astro::perturb::{history, HistorySpec, Model};
 use relmo::astro::Result;
 use std::hint::black_box;
 
-/// The Table 1 chief of B&S.
-fn table1_chief() -> Elements {
-    Elements::new(8600.0, 0.2, 25f64.to_radians(), 0.0, 270.001f64.to_radians(), 90f64.to_radians())
-        .expect("valid elements")
-}
-
 fn modes_about(el: &Elements, t0: f64) -> Result<Box<dyn FundamentalSolutions>> {
     Ok(Box::new(Normalized::new(SphericalModes::new(el, EARTH.mu, t0)?)?))
 }
 
 fn perturb(c: &mut Criterion) {
-    let chief = table1_chief();
+    let chief = common::table1_chief();
     let g = J2Gravity::earth();
-    let delta =
-        DeltaElements::new(0.0, 0.0002, 0.02f64.to_radians(), 0.0, 0.0, 0.003f64.to_radians())
-            .expect("valid differences");
-    let x0 = deputy_lvlh_at_epoch(&g, &chief, &delta).expect("deputy");
+    let x0 = deputy_lvlh_at_epoch(&g, &chief, &common::table1_delta()).expect("deputy");
     let period = chief.period(EARTH.mu);
     let mut group = c.benchmark_group("J2 c(t), 3 orbits, 1500 outputs");
     group.sample_size(20);
