@@ -107,8 +107,10 @@ pub fn write_svg(figure: &impl Render, path: impl AsRef<Path>) -> Result<PathBuf
 /// Resolve a plot file name inside `dir`: a plain relative name (sub-folders allowed, no
 /// absolute paths, no `..`), ending in `.svg` (added when there is no extension).
 pub fn resolve_in(dir: &Path, name: &str) -> Result<PathBuf, PlotError> {
-    crate::output::resolve(dir, name, "svg")
-        .map_err(|why| PlotError::BadPath { path: name.to_string(), why })
+    crate::output::resolve(dir, name, "svg").map_err(|e| match e {
+        crate::output::OutputError::BadName { name, why } => PlotError::BadPath { path: name, why },
+        crate::output::OutputError::Io { path, source } => PlotError::Io { path, source },
+    })
 }
 
 /// Refuse an empty or all-non-finite series (see the module doc for the policy).

@@ -302,7 +302,7 @@ fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<TransferRef> {
             )))
         }
     };
-    let tr = shooting::shoot(&g.ge, &p).map_err(|e| runtime_error(e.to_string()))?;
+    let tr = shooting::shoot(&g.ge, &p).script()?;
     Ok(TransferRef { tr: Rc::new(tr), model: g.model })
 }
 

@@ -250,6 +250,7 @@ pub struct FunctionDoc {
 /// Register every relmo type and function. Each exposed type has its own file; add new
 /// ones here.
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
+    super::errors::register(engine);
     super::vecmat::register(engine);
     super::units::register(engine);
     super::cr3bp::register(engine);

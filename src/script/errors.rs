@@ -1,57 +1,249 @@
-//! Turning rhai and domain errors into messages a user can act on:
-//! `file:line:col: message`, the source line, and a caret under the column.
+//! Errors across the script edge. A binding raises a typed [`Failure`] (the function and the
+//! [`Cause`]: a core, shooting, plot or output error, or a usage message) inside rhai's
+//! `ErrorRuntime`; [`guard`] names the function and catches panics; [`ScriptError`] prints
+//! `file:line:col: message`, the source line and a caret under the column, and keeps the
+//! typed failure for Rust callers.
 
 use crate::astro;
-use rhai::{EvalAltResult, ParseError, Position};
+use crate::astro::control::shooting::ShootingFailure;
+use crate::output::OutputError;
+use crate::plot::PlotError;
+use rhai::{Dynamic, EvalAltResult, ParseError, Position};
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::rc::Rc;
 
 /// The result type of every registered function.
 pub type RhaiResult<T> = Result<T, Box<EvalAltResult>>;
 
-/// A runtime error raised by a binding; rhai fills in the call position.
-pub fn runtime_error(message: impl Into<String>) -> Box<EvalAltResult> {
-    Box::new(EvalAltResult::ErrorRuntime(message.into().into(), Position::NONE))
+/// Why a binding failed, typed so that Rust callers of [`Relmo`](super::Relmo) can match on
+/// it ([`ScriptError::failure`]).
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum Cause {
+    /// An error of the domain core.
+    Core(astro::Error),
+    /// Single shooting failed; the Newton iterates are kept.
+    Shooting(ShootingFailure),
+    /// A figure could not be drawn or written.
+    Plot(Rc<PlotError>),
+    /// An output file could not be named or written.
+    Output(Rc<OutputError>),
+    /// A bad argument or option, in words.
+    Usage(String),
+    /// A panic inside a binding: a relmo bug.
+    Internal(String),
 }
 
-/// Map a domain error into a script error.
-pub fn domain(err: astro::Error) -> Box<EvalAltResult> {
-    runtime_error(err.to_string())
-}
-
-/// Extension to turn domain results into script results with `?`.
-pub trait IntoScript<T> {
-    /// Map the error into a positioned script error.
-    fn script(self) -> RhaiResult<T>;
-}
-
-impl<T> IntoScript<T> for astro::Result<T> {
-    fn script(self) -> RhaiResult<T> {
-        self.map_err(domain)
+impl From<astro::Error> for Cause {
+    fn from(e: astro::Error) -> Self {
+        Cause::Core(e)
     }
 }
 
-/// Run a binding body, turning a panic into an "internal error" script error, so a bug in
-/// a binding never takes down the REPL; rhai attaches the call position.
-pub fn guard<T>(name: &str, body: impl FnOnce() -> RhaiResult<T>) -> RhaiResult<T> {
-    match catch_unwind(AssertUnwindSafe(body)) {
-        Ok(result) => result,
+impl From<ShootingFailure> for Cause {
+    fn from(e: ShootingFailure) -> Self {
+        Cause::Shooting(e)
+    }
+}
+
+impl From<PlotError> for Cause {
+    fn from(e: PlotError) -> Self {
+        Cause::Plot(Rc::new(e))
+    }
+}
+
+impl From<OutputError> for Cause {
+    fn from(e: OutputError) -> Self {
+        Cause::Output(Rc::new(e))
+    }
+}
+
+/// The error value a binding raises: the script function and the cause. It travels inside
+/// rhai's `ErrorRuntime`, so a script's `catch (e)` receives it (its text is the message) and
+/// a Rust caller gets it back typed from [`ScriptError::failure`].
+#[derive(Debug, Clone)]
+pub struct Failure {
+    /// The script function that failed; [`guard`] fills it in (empty for operators).
+    pub function: &'static str,
+    /// What went wrong.
+    pub cause: Cause,
+}
+
+impl Failure {
+    /// The core error, if the core failed.
+    pub fn core(&self) -> Option<&astro::Error> {
+        match &self.cause {
+            Cause::Core(e) => Some(e),
+            Cause::Shooting(s) => Some(&s.error),
+            _ => None,
+        }
+    }
+}
+
+/// Whether `message` already starts with the function's name (`"lqr: ..."`,
+/// `"cross needs ..."`, ``"`cost_primal` exists ..."``), so the name is not repeated.
+fn names(message: &str, function: &str) -> bool {
+    message
+        .trim_start_matches('`')
+        .strip_prefix(function)
+        .is_some_and(|rest| !rest.starts_with(|c: char| c.is_alphanumeric() || c == '_'))
+}
+
+impl fmt::Display for Failure {
+    /// The binding's own words (usage, plot and output errors) are prefixed with the function
+    /// name; the core's errors are shown as the core words them, since their text already says
+    /// what failed ("singular geometric element set: ...") and the position shows the call.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let text = match &self.cause {
+            Cause::Core(e) => return write!(f, "{e}"),
+            Cause::Shooting(e) => return write!(f, "{e}"),
+            Cause::Internal(what) => {
+                return write!(
+                    f,
+                    "internal error in `{}`: {what} (this is a relmo bug; please report it)",
+                    self.function
+                )
+            }
+            Cause::Plot(e) => e.to_string(),
+            Cause::Output(e) => e.to_string(),
+            Cause::Usage(m) => m.clone(),
+        };
+        if self.function.is_empty() || names(&text, self.function) {
+            write!(f, "{text}")
+        } else {
+            write!(f, "{}: {text}", self.function)
+        }
+    }
+}
+
+/// Raise `cause` as a script error; rhai fills in the call position, [`guard`] the function.
+pub fn raise(cause: Cause) -> Box<EvalAltResult> {
+    let failure = Failure { function: "", cause };
+    Box::new(EvalAltResult::ErrorRuntime(Dynamic::from(failure), Position::NONE))
+}
+
+/// A bad argument or option, in words (the function name is added by [`guard`]).
+pub fn runtime_error(message: impl Into<String>) -> Box<EvalAltResult> {
+    raise(Cause::Usage(message.into()))
+}
+
+/// Extension to turn typed results (core, shooting, plot, output errors) into script results
+/// with `?`, keeping the typed error.
+pub trait IntoScript<T> {
+    /// Map the error into a script error.
+    fn script(self) -> RhaiResult<T>;
+}
+
+impl<T, E: Into<Cause>> IntoScript<T> for Result<T, E> {
+    fn script(self) -> RhaiResult<T> {
+        self.map_err(|e| raise(e.into()))
+    }
+}
+
+thread_local! {
+    /// How many guarded bodies are running on this thread (the panic hook stays quiet then:
+    /// the panic becomes a positioned script error).
+    static GUARDED: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Whether a guarded binding body is running on this thread: a panic there is caught and
+/// reported as an internal script error.
+pub fn inside_guard() -> bool {
+    GUARDED.with(Cell::get) > 0
+}
+
+struct Entered;
+
+impl Entered {
+    fn new() -> Self {
+        GUARDED.with(|g| g.set(g.get() + 1));
+        Entered
+    }
+}
+
+impl Drop for Entered {
+    fn drop(&mut self) {
+        GUARDED.with(|g| g.set(g.get().saturating_sub(1)));
+    }
+}
+
+fn run_guarded<T>(
+    name: &'static str,
+    name_errors: bool,
+    body: impl FnOnce() -> RhaiResult<T>,
+) -> RhaiResult<T> {
+    let outcome = {
+        let _entered = Entered::new();
+        catch_unwind(AssertUnwindSafe(body))
+    };
+    match outcome {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(mut err)) => {
+            if name_errors {
+                if let EvalAltResult::ErrorRuntime(value, _) = err.as_mut() {
+                    if let Some(mut f) = value.write_lock::<Failure>() {
+                        if f.function.is_empty() {
+                            f.function = name;
+                        }
+                    }
+                }
+            }
+            Err(err)
+        }
         Err(payload) => {
             let what = payload
                 .downcast_ref::<&str>()
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_string());
-            Err(runtime_error(format!(
-                "internal error in `{name}`: {what} (this is a relmo bug; please report it)"
+            Err(Box::new(EvalAltResult::ErrorRuntime(
+                Dynamic::from(Failure { function: name, cause: Cause::Internal(what) }),
+                Position::NONE,
             )))
         }
     }
 }
 
+/// Run a binding body, naming the function in its errors and turning a panic into an
+/// "internal error" script error, so a bug in a binding never takes down the REPL; rhai
+/// attaches the call position.
+pub fn guard<T>(name: &'static str, body: impl FnOnce() -> RhaiResult<T>) -> RhaiResult<T> {
+    run_guarded(name, true, body)
+}
+
+/// [`guard`] for operators and indexers: their messages name the operands themselves
+/// ("Vec + Vec: lengths differ"), so only a panic is named (by `op`).
+pub fn guard_operator<T>(op: &'static str, body: impl FnOnce() -> RhaiResult<T>) -> RhaiResult<T> {
+    run_guarded(op, false, body)
+}
+
+/// Register the `Error` type that a script's `catch (e)` receives from a failed binding.
+pub fn register(engine: &mut rhai::Engine) {
+    engine.register_type_with_name::<Failure>("Error");
+    reg!(engine, "to_string", ["error: Error", "string"], "The message.", |e: &mut Failure| {
+        Ok(e.to_string())
+    });
+    reg!(engine, "to_debug", ["error: Error", "string"], "The message.", |e: &mut Failure| {
+        Ok(e.to_string())
+    });
+    getter!(engine, "Error", "message", "string", "The message.", |e: &mut Failure| {
+        Ok(e.to_string())
+    });
+    getter!(
+        engine,
+        "Error",
+        "function",
+        "string",
+        "The function that failed.",
+        |e: &mut Failure| { Ok(e.function.to_string()) }
+    );
+}
+
 /// A script failure ready to print: where, what, and the offending line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ScriptError {
     /// File (or `<eval>`, `<repl>`) the position refers to.
     pub file: String,
@@ -63,6 +255,9 @@ pub struct ScriptError {
     pub message: String,
     /// The source line at `line`, if available.
     pub source_line: Option<String>,
+    /// The typed error a binding raised, if a binding failed (not for syntax errors, rhai's
+    /// own errors or a script's `throw`).
+    pub failure: Option<Box<Failure>>,
 }
 
 impl ScriptError {
@@ -74,13 +269,20 @@ impl ScriptError {
             column: None,
             message: message.into(),
             source_line: None,
+            failure: None,
         }
     }
 
     fn at(file: &str, pos: Position, message: String, sources: &SourceMap) -> Self {
         let line = pos.line();
         let source_line = line.and_then(|l| sources.line(file, l));
-        ScriptError { file: file.to_string(), line, column: pos.position(), message, source_line }
+        let column = pos.position();
+        ScriptError { file: file.to_string(), line, column, message, source_line, failure: None }
+    }
+
+    /// The core error behind this failure, if the domain core raised it.
+    pub fn core_error(&self) -> Option<&astro::Error> {
+        self.failure.as_deref().and_then(Failure::core)
     }
 
     /// From a parse error in `file`.
@@ -118,16 +320,21 @@ impl ScriptError {
             trail.reverse();
             message = format!("{message} ({})", trail.join(", "));
         }
-        Self::at(&file, err.position(), message, sources)
+        let mut out = Self::at(&file, err.position(), message, sources);
+        if let EvalAltResult::ErrorRuntime(value, _) = err {
+            out.failure = value.clone().try_cast::<Failure>().map(Box::new);
+        }
+        out
     }
 }
 
 /// The message of an innermost error, in the words a user needs.
 fn describe(err: &EvalAltResult) -> String {
     match err {
-        EvalAltResult::ErrorRuntime(value, _) => {
-            value.clone().into_string().unwrap_or_else(|_| value.to_string())
-        }
+        EvalAltResult::ErrorRuntime(value, _) => match value.clone().try_cast::<Failure>() {
+            Some(failure) => failure.to_string(),
+            None => value.clone().into_string().unwrap_or_else(|_| value.to_string()),
+        },
         EvalAltResult::ErrorTooManyOperations(_) => {
             "operation limit reached: the script ran too many operations (a runaway loop?); \
              raise it with --max-ops N"
