@@ -24,7 +24,7 @@ relmo REPL: type rhai expressions; values are printed.
   :help [name]   signature and doc of a function (all functions without a name)
   :vars          variables of this session
   :load FILE     run a script into this session (its variables and functions stay)
-  :clear         forget all variables and functions
+  :clear         forget all variables, functions, checks and cached results
   :quit          leave (also Ctrl-D)
 Ctrl-C cancels the running evaluation or the current input.";
 
@@ -217,6 +217,7 @@ impl Session {
             "clear" => {
                 self.scope.clear();
                 self.functions = AST::empty();
+                self.relmo.clear();
                 println!("cleared");
             }
             other => eprintln!("unknown command :{other} (try :help)"),

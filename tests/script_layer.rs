@@ -3,6 +3,7 @@
 
 use relmo::astro;
 use relmo::script::errors::Cause;
+use relmo::script::session::Held;
 use relmo::script::{Relmo, ScriptError, Settings};
 use rhai::Scope;
 
@@ -56,4 +57,45 @@ fn a_caught_error_is_a_value_with_the_message() {
         .unwrap();
     let text = out.into_string().unwrap();
     assert!(text.starts_with("kepler: invalid semi-major axis"), "{text}");
+}
+
+#[test]
+fn clear_forgets_the_checks_every_cache_and_the_modules() {
+    let relmo = engine();
+    let code = "import \"units\" as u;
+        let em = cr3bp(\"earth-moon\");
+        let orbit = em.family(\"dro\", #{}).at(10);
+        orbit.geometric();
+        check(\"one\", 1, 1, 0);";
+    relmo.eval("<t>", &mut Scope::new(), code).unwrap();
+    let held = relmo.session.held();
+    assert_eq!(held, Held { checks: 1, families: 1, geometric: 1, modules: 1 });
+    // A second request is served from the cache, not rebuilt.
+    relmo
+        .eval("<t>", &mut Scope::new(), "cr3bp(\"earth-moon\").family(\"dro\", #{})")
+        .unwrap();
+    assert_eq!(relmo.session.held().families, 1);
+    relmo.clear();
+    assert_eq!(relmo.session.held(), Held { checks: 0, families: 0, geometric: 0, modules: 0 });
+}
+
+#[test]
+fn the_repl_clear_command_resets_the_session() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_relmo"))
+        .args(["repl", "--out"])
+        .arg(std::env::temp_dir().join("relmo-script-layer-repl"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input = "check(\"a\", 1, 1, 0);\nchecks_table()\n:clear\nchecks_table()\n";
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let (before, after) = stdout.split_once("cleared").expect("the REPL says cleared");
+    assert!(before.contains("checks: 1 of 1 within tolerance"), "{stdout}");
+    assert!(after.contains("checks: 0 of 0 within tolerance"), "{stdout}");
 }

@@ -18,7 +18,7 @@ fn state_arg(value: &Dynamic, what: &str) -> RhaiResult<Vec6> {
 }
 
 /// Register `cr3bp(...)` and the `Cr3bp` type.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
     engine.register_type_with_name::<System>("Cr3bp");
     let known: Vec<&str> = CR3BP_SYSTEMS.iter().map(|s| s.name).collect();
     let names = known.join(", ");

@@ -10,6 +10,7 @@
 use super::args::{fixed, number, vector, Options};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::periodic::Orbit;
+use super::session::Session;
 use super::vecmat::{Matrix, Vector};
 use crate::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem, Transfer};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
@@ -20,8 +21,6 @@ use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::Vec6;
 use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
-use std::cell::RefCell;
-use std::collections::HashMap;
 use std::rc::Rc;
 
 /// The script type `Geometric`: the element set of one orbit and oscillatory mode.
@@ -54,35 +53,22 @@ pub struct TransferRef {
     pub model: Cr3bpModel,
 }
 
-type Key = Vec<u64>;
-
-thread_local! {
-    static CACHE: RefCell<HashMap<Key, Rc<GeometricElements>>> = RefCell::new(HashMap::new());
-}
-
 /// The element set of `orbit` for `choice`, built once per orbit and mode for the session.
-fn geometric_of(orbit: &Orbit, choice: ModeChoice) -> RhaiResult<Geometric> {
+fn geometric_of(session: &Session, orbit: &Orbit, choice: ModeChoice) -> RhaiResult<Geometric> {
     let o = &orbit.0;
-    let mut key: Key = vec![o.model.mu().to_bits(), o.period.to_bits(), choice as u64];
-    key.extend(o.state0.iter().map(|x| x.to_bits()));
-    if let Some(ge) = CACHE.with(|c| c.borrow().get(&key).cloned()) {
-        return Ok(Geometric { ge, model: o.model });
+    let mut key = [0; 9];
+    key[..3].copy_from_slice(&[o.model.mu().to_bits(), o.period.to_bits(), choice as u64]);
+    for (k, x) in key[3..].iter_mut().zip(o.state0.iter()) {
+        *k = x.to_bits();
     }
-    let ge = Rc::new(GeometricElements::new(o, choice).script()?);
-    CACHE.with(|c| {
-        let mut c = c.borrow_mut();
-        if c.len() > 64 {
-            c.clear();
-        }
-        c.insert(key, ge.clone());
-    });
+    let ge = session.geometric(key, || Ok(Rc::new(GeometricElements::new(o, choice).script()?)))?;
     Ok(Geometric { ge, model: o.model })
 }
 
-fn geometric_opts(orbit: &Orbit, opts: &Map) -> RhaiResult<Geometric> {
+fn geometric_opts(session: &Session, orbit: &Orbit, opts: &Map) -> RhaiResult<Geometric> {
     let o = Options::new(opts, "geometric", &["mode"])?;
     let choice = ModeChoice::parse(&o.string_or("mode", "default")?).script()?;
-    geometric_of(orbit, choice)
+    geometric_of(session, orbit, choice)
 }
 
 fn vec6(x: &Vec6) -> Vector {
@@ -328,7 +314,7 @@ fn floats(xs: &[f64]) -> Array {
 }
 
 /// Register `Geometric`, `ElementSet`, `Transfer` and the element functions on `Orbit`.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     engine.register_type_with_name::<Geometric>("Geometric");
     engine.register_type_with_name::<Elements>("ElementSet");
     engine.register_type_with_name::<TransferRef>("Transfer");
@@ -336,24 +322,24 @@ pub fn register(engine: &mut Engine) {
     // --- on Orbit ---
     reg!(engine, "geometric", ["orbit: Orbit", "Geometric"],
         "E&B geometric relative elements of the orbit (default mode: the only oscillatory mode, or the in-plane one when there are two).",
-        |o: &mut Orbit| geometric_of(o, ModeChoice::Default));
+        session, |o: &mut Orbit| geometric_of(&session, o, ModeChoice::Default));
     reg!(engine, "geometric", ["orbit: Orbit", "options: map", "Geometric"],
         "E&B geometric relative elements with options: #{ mode: \"in-plane\" | \"out-of-plane\" | \"default\" }.",
-        |o: &mut Orbit, opts: Map| geometric_opts(o, &opts));
+        session, |o: &mut Orbit, opts: Map| geometric_opts(&session, o, &opts));
     reg!(engine, "elements", ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
         "E&B elements (h, eps, theta and rates, Eq. 43-51) of the LVLH relative state at t TU from the epoch (default mode). Error at eps = 0: use nonsingular_elements.",
-        |o: &mut Orbit, x: Dynamic, t: Dynamic| {
-            geometric_elements_at(&geometric_of(o, ModeChoice::Default)?, &x, &t)
+        session, |o: &mut Orbit, x: Dynamic, t: Dynamic| {
+            geometric_elements_at(&geometric_of(&session, o, ModeChoice::Default)?, &x, &t)
         });
     reg!(engine, "nonsingular_elements", ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
         "E&B non-singular elements (h, alpha, beta and rates, Eq. 43, 49) of the LVLH relative state at t (default mode).",
-        |o: &mut Orbit, x: Dynamic, t: Dynamic| {
-            nonsingular_at(&geometric_of(o, ModeChoice::Default)?, &x, &t)
+        session, |o: &mut Orbit, x: Dynamic, t: Dynamic| {
+            nonsingular_at(&geometric_of(&session, o, ModeChoice::Default)?, &x, &t)
         });
     reg!(engine, "state_from_elements", ["orbit: Orbit", "elements: ElementSet", "t: float", "Vec"],
         "LVLH relative state of elements (an ElementSet or #{ h, eps, theta, hdot, epsdot, thetadot } or #{ h, alpha, beta, ... }) at t (Eq. 34, 46; default mode).",
-        |o: &mut Orbit, el: Dynamic, t: Dynamic| {
-            state_at(&geometric_of(o, ModeChoice::Default)?, &el, &t)
+        session, |o: &mut Orbit, el: Dynamic, t: Dynamic| {
+            state_at(&geometric_of(&session, o, ModeChoice::Default)?, &el, &t)
         });
 
     // --- Geometric ---

@@ -5,6 +5,7 @@ use super::args::finite;
 use super::checks::{self, CheckRow};
 use super::errors::{runtime_error, ScriptError, SourceMap};
 use super::resolver::{Resolver, STDLIB};
+use super::session::Session;
 use rhai::{Dynamic, Engine, Module, Scope, AST};
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -25,15 +26,6 @@ impl Default for Settings {
     fn default() -> Self {
         Settings { max_operations: 500_000_000, out_dir: PathBuf::from("out") }
     }
-}
-
-/// State shared by the bindings of one engine.
-#[derive(Debug, Default)]
-pub struct Session {
-    /// Plot folder.
-    pub out_dir: RefCell<PathBuf>,
-    /// Checks recorded so far.
-    pub checks: RefCell<Vec<CheckRow>>,
 }
 
 /// The relmo scripting engine: a configured rhai `Engine` plus its session state.
@@ -72,14 +64,14 @@ impl Relmo {
             }
         });
 
+        let session = Rc::new(Session::new(settings.out_dir.clone()));
         let script_dir = Rc::new(RefCell::new(None));
         let sources = Rc::new(RefCell::new(SourceMap::default()));
-        engine.set_module_resolver(Resolver::new(script_dir.clone(), sources.clone()));
-
-        let session = Rc::new(Session {
-            out_dir: RefCell::new(settings.out_dir.clone()),
-            checks: RefCell::new(Vec::new()),
-        });
+        engine.set_module_resolver(Resolver::new(
+            script_dir.clone(),
+            sources.clone(),
+            session.clone(),
+        ));
         register_all(&mut engine, &session);
 
         // The prelude's functions are global: available without `import` everywhere.
@@ -170,7 +162,13 @@ impl Relmo {
 
     /// The checks recorded so far.
     pub fn checks(&self) -> Vec<CheckRow> {
-        self.session.checks.borrow().clone()
+        self.session.checks()
+    }
+
+    /// Forget the checks, every cache and the loaded modules (the REPL's `:clear`; the
+    /// caller clears its own scope and functions).
+    pub fn clear(&self) {
+        self.session.clear();
     }
 
     /// Every registered function (not rhai's standard packages) as (name, signature, doc).
@@ -250,15 +248,14 @@ pub struct FunctionDoc {
 /// Register every relmo type and function. Each exposed type has its own file; add new
 /// ones here.
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
-    super::errors::register(engine);
-    super::vecmat::register(engine);
-    super::units::register(engine);
-    super::cr3bp::register(engine);
-    super::kepler::register(engine);
-    super::modes::register(engine);
-    super::periodic::register(engine);
-    super::periodic::register_plots(engine, session);
-    super::elements::register(engine);
+    super::errors::register(engine, session);
+    super::vecmat::register(engine, session);
+    super::units::register(engine, session);
+    super::cr3bp::register(engine, session);
+    super::kepler::register(engine, session);
+    super::modes::register(engine, session);
+    super::periodic::register(engine, session);
+    super::elements::register(engine, session);
     super::plot::register(engine, session);
     super::plot_modes::register(engine, session);
     super::plan::register(engine, session);
@@ -280,12 +277,12 @@ fn register_checks(engine: &mut Engine, session: &Rc<Session>) {
             let row = CheckRow { label: label.to_string(), paper: expected, relmo: value, tol };
             println!("{}", row.line());
             let ok = row.ok();
-            s.checks.borrow_mut().push(row);
+            s.record_check(row);
             Ok(ok)
         });
     let s = session.clone();
     reg!(engine, "checks_table", ["string"], "The table of the checks recorded so far.", || {
-        Ok(checks::table(&s.checks.borrow()))
+        Ok(checks::table(&s.checks()))
     });
 }
 

@@ -221,7 +221,7 @@ pub fn guard_operator<T>(op: &'static str, body: impl FnOnce() -> RhaiResult<T>)
 }
 
 /// Register the `Error` type that a script's `catch (e)` receives from a failed binding.
-pub fn register(engine: &mut rhai::Engine) {
+pub fn register(engine: &mut rhai::Engine, _session: &std::rc::Rc<super::session::Session>) {
     engine.register_type_with_name::<Failure>("Error");
     reg!(engine, "to_string", ["error: Error", "string"], "The message.", |e: &mut Failure| {
         Ok(e.to_string())

@@ -166,7 +166,7 @@ fn vec6(x: &Vec6) -> Vector {
 }
 
 /// Register `kepler(...)` and the `Kepler` type.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
     engine.register_type_with_name::<KeplerChief>("Kepler");
     reg!(engine, "kepler", ["elements: map", "Kepler"],
         "A chief orbit from elements: `kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion.",

@@ -4,6 +4,7 @@
 //! | file | what it binds |
 //! |---|---|
 //! | [`engine`] | the builder, sandbox limits, running files and snippets, `relmo doc` |
+//! | [`session`] | state shared by the bindings: output files, checks, caches (`:clear`) |
 //! | [`errors`] | `file:line:col` messages with the source line and a caret; panic guard |
 //! | [`args`] | numbers (integers accepted), vectors or arrays, option maps |
 //! | [`vecmat`] | `Vec` and `Mat` |
@@ -21,37 +22,72 @@
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
 /// Register a documented function: name, parameter info (`"x: float"`, ..., return type
-/// last), a one-line doc comment, and a closure returning `RhaiResult`. The body runs
-/// inside [`errors::guard`], so a panic becomes a positioned internal error.
+/// last), a doc text (a literal or a `const`; one line per doc line), optionally the session
+/// (an `&Rc<Session>` the closure keeps a clone of, under the same name), and a closure
+/// returning `RhaiResult`. The body runs inside [`errors::guard`], so its errors name the
+/// function and a panic becomes a positioned internal error.
+///
+/// `reg!(engine, to_string, ["x: T", "string"], doc, |x: &mut T| body)` registers `to_string`
+/// and `to_debug` with the same body.
 macro_rules! reg {
-    ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:literal,
+    ($engine:expr, to_string, [$($param:literal),* $(,)?], $doc:expr,
+     |$a:ident : $t:ty| $body:expr) => {{
+        reg!($engine, "to_string", [$($param),*], $doc, |$a: $t| $body);
+        reg!($engine, "to_debug", [$($param),*], $doc, |$a: $t| $body);
+    }};
+    ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr,
      |$($a:ident : $t:ty),*| $body:expr) => {{
         rhai::FuncRegistration::new($name)
             .with_params_info([$($param),*])
-            .with_comments([concat!("/// ", $doc)])
+            .with_comments($crate::script::doc_comments($doc))
             .register_into_engine($engine, move |$($a: $t),*| {
                 $crate::script::errors::guard($name, || $body)
             });
     }};
-    ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:literal, || $body:expr) => {{
+    ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, || $body:expr) => {{
         rhai::FuncRegistration::new($name)
             .with_params_info([$($param),*])
-            .with_comments([concat!("/// ", $doc)])
+            .with_comments($crate::script::doc_comments($doc))
             .register_into_engine($engine, move || $crate::script::errors::guard($name, || $body));
+    }};
+    ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, $session:ident,
+     |$($a:ident : $t:ty),*| $body:expr) => {{
+        let $session = ::std::rc::Rc::clone($session);
+        reg!($engine, $name, [$($param),*], $doc, |$($a: $t),*| $body);
+    }};
+    ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, $session:ident,
+     || $body:expr) => {{
+        let $session = ::std::rc::Rc::clone($session);
+        reg!($engine, $name, [$($param),*], $doc, || $body);
     }};
 }
 
 /// Register a documented property getter `obj.prop`.
 macro_rules! getter {
-    ($engine:expr, $owner:literal, $prop:literal, $ret:literal, $doc:literal,
+    ($engine:expr, $owner:literal, $prop:literal, $ret:literal, $doc:expr,
      |$s:ident : $t:ty| $body:expr) => {{
         rhai::FuncRegistration::new_getter($prop)
             .with_params_info([concat!("self: ", $owner), $ret])
-            .with_comments([concat!("/// ", $doc)])
+            .with_comments($crate::script::doc_comments($doc))
             .register_into_engine($engine, move |$s: $t| {
                 $crate::script::errors::guard($prop, || $body)
             });
     }};
+}
+
+/// Register an operator or indexer closure through [`errors::guard_operator`]: a panic
+/// becomes an internal error naming `op`; the messages name their operands themselves.
+macro_rules! op {
+    ($engine:expr, $op:literal, |$($a:ident : $t:ty),*| -> $ret:ty $body:block) => {{
+        $engine.register_fn($op, |$($a: $t),*| -> $crate::script::errors::RhaiResult<$ret> {
+            $crate::script::errors::guard_operator($op, || $body)
+        });
+    }};
+}
+
+/// Doc-comment lines for rhai's metadata from a doc text: one `/// ` line per text line.
+pub fn doc_comments(doc: &str) -> Vec<String> {
+    doc.lines().map(|l| format!("/// {l}")).collect()
 }
 
 pub mod args;
@@ -68,6 +104,7 @@ pub mod plan;
 pub mod plot;
 pub mod plot_modes;
 pub mod resolver;
+pub mod session;
 pub mod units;
 pub mod vecmat;
 

@@ -154,7 +154,7 @@ fn orbit_options(map: &rhai::Map, what: &str, extra: &[&str]) -> RhaiResult<(f64
 }
 
 /// Register `Modes` and `ModalConstants`.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
     engine.register_type_with_name::<Modes>("Modes");
     engine.register_type_with_name::<ModalConstants>("ModalConstants");
 

@@ -8,6 +8,7 @@
 use super::args::{number, Options};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
+use super::session::Session;
 use super::vecmat::{Matrix, Vector};
 use crate::astro::constants::DAY;
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
@@ -19,8 +20,6 @@ use crate::astro::periodic::{OrbitKind, PeriodicOrbit};
 use crate::astro::Vec6;
 use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
-use std::cell::RefCell;
-use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
@@ -33,32 +32,27 @@ pub struct Orbit(pub Rc<PeriodicOrbit>);
 #[derive(Debug, Clone)]
 pub struct FamilyRef(pub Rc<Family>);
 
-type Key = (u64, u64, u64, OrbitKind, usize, bool);
-
-thread_local! {
-    static FAMILIES: RefCell<HashMap<Key, Rc<Family>>> = RefCell::new(HashMap::new());
-}
-
-/// Build (or fetch from the session cache) a family, with a progress bar on a terminal when
+/// Build (or fetch from the session's cache) a family, with a progress bar on a terminal when
 /// the build takes more than a second.
 pub fn family(
+    session: &Session,
     model: &Cr3bpModel,
     kind: OrbitKind,
     l: usize,
     branch: Branch,
 ) -> RhaiResult<Rc<Family>> {
     let south = branch == Branch::South;
-    let key: Key =
-        (model.mu().to_bits(), model.lu().to_bits(), model.tu().to_bits(), kind, l, south);
-    if let Some(f) = FAMILIES.with(|c| c.borrow().get(&key).cloned()) {
-        return Ok(f);
-    }
-    if south {
-        let north = family(model, kind, l, Branch::North)?;
-        let f = Rc::new(north.mirrored());
-        FAMILIES.with(|c| c.borrow_mut().insert(key, f.clone()));
-        return Ok(f);
-    }
+    let key = (model.mu().to_bits(), model.lu().to_bits(), model.tu().to_bits(), kind, l, south);
+    session.family(key, || {
+        if south {
+            let north = family(session, model, kind, l, Branch::North)?;
+            return Ok(Rc::new(north.mirrored()));
+        }
+        build_family(model, kind, l)
+    })
+}
+
+fn build_family(model: &Cr3bpModel, kind: OrbitKind, l: usize) -> RhaiResult<Rc<Family>> {
     let opts = FamilyOptions::default();
     let start = Instant::now();
     let bar = indicatif::ProgressBar::hidden();
@@ -82,9 +76,7 @@ pub fn family(
     }
     .script()?;
     bar.finish_and_clear();
-    let f = Rc::new(f);
-    FAMILIES.with(|c| c.borrow_mut().insert(key, f.clone()));
-    Ok(f)
+    Ok(Rc::new(f))
 }
 
 fn vec6(x: &Vec6) -> Vector {
@@ -177,7 +169,13 @@ fn selector(o: &Options, model: &Cr3bpModel) -> RhaiResult<Selector> {
     }
 }
 
-fn member(model: &Cr3bpModel, kind: OrbitKind, opts: &Map, context: &str) -> RhaiResult<Orbit> {
+fn member(
+    session: &Session,
+    model: &Cr3bpModel,
+    kind: OrbitKind,
+    opts: &Map,
+    context: &str,
+) -> RhaiResult<Orbit> {
     let o = Options::new(opts, context, &MEMBER_KEYS)?;
     let (l, branch) = l_branch(&o, kind)?;
     let sel = selector(&o, model)?;
@@ -185,7 +183,7 @@ fn member(model: &Cr3bpModel, kind: OrbitKind, opts: &Map, context: &str) -> Rha
         (Some(s), _) => Some(model.s_to_tu(s)),
         (None, t) => t,
     };
-    let fam = family(model, kind, l, branch)?;
+    let fam = family(session, model, kind, l, branch)?;
     select(&fam, &sel, near)
 }
 
@@ -237,27 +235,27 @@ fn complex_map(re: f64, im: f64) -> Dynamic {
 }
 
 /// Register `Orbit`, `Family` and the periodic-orbit functions of `Cr3bp`.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     engine.register_type_with_name::<Orbit>("Orbit");
     engine.register_type_with_name::<FamilyRef>("Family");
     type System = Cr3bpModel;
 
     reg!(engine, "halo", ["system: Cr3bp", "options: map", "Orbit"],
         "Halo orbit (L1/L2, north/south, through the NRHO range): #{ l: 2, branch: \"north\", period: days(9.504) } or period_tu, jacobi, amplitude (km, max |z|), amplitude_lu, frequency (rad/TU, with frequency_index 1..); near: a period (s) to choose among several matches.",
-        |s: &mut System, opts: Map| { member(s, OrbitKind::Halo, &opts, "halo") });
+        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Halo, &opts, "halo") });
     reg!(engine, "dro", ["system: Cr3bp", "options: map", "Orbit"],
         "Distant retrograde orbit about P2: #{ period: days(4.8) } (or period_tu, jacobi, amplitude (km, max |y|), frequency). Epoch on the x-axis between L1 and P2, ydot > 0.",
-        |s: &mut System, opts: Map| { member(s, OrbitKind::Dro, &opts, "dro") });
+        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Dro, &opts, "dro") });
     reg!(engine, "lyapunov", ["system: Cr3bp", "options: map", "Orbit"],
         "Planar Lyapunov orbit: #{ l: 1, period: days(12.0) } (or period_tu, jacobi, amplitude (km, max |y|), frequency).",
-        |s: &mut System, opts: Map| { member(s, OrbitKind::Lyapunov, &opts, "lyapunov") });
+        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Lyapunov, &opts, "lyapunov") });
     reg!(engine, "family", ["system: Cr3bp", "kind: string", "options: map", "Family"],
         "A family by continuation: family(\"halo\", #{ l: 2, branch: \"north\" }), family(\"lyapunov\", #{ l: 1 }), family(\"dro\", #{}).",
-        |s: &mut System, kind: &str, opts: Map| {
+        session, |s: &mut System, kind: &str, opts: Map| {
             let k = parse_kind(kind)?;
             let o = Options::new(&opts, "family", &["l", "branch"])?;
             let (l, branch) = l_branch(&o, k)?;
-            Ok(FamilyRef(family(s, k, l, branch)?))
+            Ok(FamilyRef(family(&session, s, k, l, branch)?))
         });
     reg!(engine, "correct", ["system: Cr3bp", "state: Vec", "period_tu: float", "Orbit"],
         "Correct a guess on the xz-plane (y = xdot = zdot = 0) with its period in TU held fixed; the guess's crossing stays the epoch.",
@@ -461,31 +459,6 @@ pub fn register(engine: &mut Engine) {
                 .collect::<Array>())
         }
     );
-}
-
-fn describe_family(f: &Family) -> String {
-    let tu = f.model.tu() / DAY;
-    let (a, b) = f
-        .members
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), m| (a.min(m.period), b.max(m.period)));
-    let stable = f.members.iter().filter(|m| m.is_stable()).count();
-    format!(
-        "Family {} {}: {} members, periods {:.4} to {:.4} d, {} stable",
-        f.kind.name(),
-        f.label(),
-        f.members.len(),
-        a * tu,
-        b * tu,
-        stable
-    )
-}
-
-const ORBIT_PLOT_KEYS: &[&str] = &["plane", "points", "title", "moon", "lpoints", "size", "epoch"];
-
-/// Register the plot helpers `plot_orbit` and `plot_family` (they write into the session's
-/// output folder).
-pub fn register_plots(engine: &mut Engine, session: &Rc<super::engine::Session>) {
     let s = session.clone();
     reg!(engine, "plot_orbit", ["orbit: Orbit", "file: string", "options: map", "string"],
         "Plot one period of an orbit in the rotating frame (LU) with P2 (the Moon) and the libration points L1, L2. Options: plane (\"3d\" default, \"xy\", \"xz\", \"yz\"), points (600), title, moon (true), lpoints (true), epoch (true: a dot at the epoch state), size: [w, h]. Returns the path.",
@@ -512,14 +485,25 @@ pub fn register_plots(engine: &mut Engine, session: &Rc<super::engine::Session>)
     );
 }
 
-fn out_path(
-    session: &super::engine::Session,
-    file: &str,
-    ctx: &str,
-) -> RhaiResult<std::path::PathBuf> {
-    let dir = session.out_dir.borrow().clone();
-    crate::plot::resolve_in(&dir, file).map_err(|e| runtime_error(format!("{ctx}: {e}")))
+fn describe_family(f: &Family) -> String {
+    let tu = f.model.tu() / DAY;
+    let (a, b) = f
+        .members
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), m| (a.min(m.period), b.max(m.period)));
+    let stable = f.members.iter().filter(|m| m.is_stable()).count();
+    format!(
+        "Family {} {}: {} members, periods {:.4} to {:.4} d, {} stable",
+        f.kind.name(),
+        f.label(),
+        f.members.len(),
+        a * tu,
+        b * tu,
+        stable
+    )
 }
+
+const ORBIT_PLOT_KEYS: &[&str] = &["plane", "points", "title", "moon", "lpoints", "size", "epoch"];
 
 fn plot_size(o: &Options) -> RhaiResult<Option<(u32, u32)>> {
     match o.get("size") {
@@ -534,12 +518,7 @@ fn plot_size(o: &Options) -> RhaiResult<Option<(u32, u32)>> {
     }
 }
 
-fn plot_orbit(
-    session: &super::engine::Session,
-    o: &PeriodicOrbit,
-    file: &str,
-    map: &Map,
-) -> RhaiResult<String> {
+fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> RhaiResult<String> {
     use crate::plot::{Color, Figure2d, Figure3d, MarkerShape, Markers, Series};
     let op = Options::new(map, "plot_orbit", ORBIT_PLOT_KEYS)?;
     let points = op.number_or("points", 600.0)?;
@@ -556,7 +535,6 @@ fn plot_orbit(
         .map(|&k| o.model.dynamics.collinear_point(k).map(|p| [p.x, p.y, p.z]))
         .collect::<crate::astro::Result<_>>()
         .script()?;
-    let path = out_path(session, file, "plot_orbit")?;
     let (moon, lp, epoch) =
         (op.bool_or("moon", true)?, op.bool_or("lpoints", true)?, op.bool_or("epoch", true)?);
     let x0 = o.state0;
@@ -590,7 +568,7 @@ fn plot_orbit(
         if let Some((w, h)) = plot_size(&op)? {
             fig = fig.size(w, h);
         }
-        crate::plot::write_svg(&fig, path)
+        session.write_svg(file, &fig)
     } else {
         let (i, j) = match plane.as_str() {
             "xy" => (0, 1),
@@ -631,17 +609,12 @@ fn plot_orbit(
         if let Some((w, h)) = plot_size(&op)? {
             fig = fig.size(w, h);
         }
-        crate::plot::write_svg(&fig, path)
+        session.write_svg(file, &fig)
     };
-    Ok(written.map_err(|e| runtime_error(format!("plot_orbit: {e}")))?.display().to_string())
+    written
 }
 
-fn plot_family(
-    session: &super::engine::Session,
-    f: &Family,
-    file: &str,
-    map: &Map,
-) -> RhaiResult<String> {
+fn plot_family(session: &Session, f: &Family, file: &str, map: &Map) -> RhaiResult<String> {
     use crate::plot::{Color, Figure2d, Grid, LineStyle, MarkerShape, Markers, Series};
     let op = Options::new(map, "plot_family", &["title", "size", "mark"])?;
     let days = f.model.tu() / DAY;
@@ -724,9 +697,5 @@ fn plot_family(
     if let Some((w, h)) = plot_size(&op)? {
         grid = grid.size(w, h);
     }
-    let path = out_path(session, file, "plot_family")?;
-    Ok(crate::plot::write_svg(&grid, path)
-        .map_err(|e| runtime_error(format!("plot_family: {e}")))?
-        .display()
-        .to_string())
+    session.write_svg(file, &grid)
 }

@@ -10,10 +10,10 @@
 
 use super::args::{vector, Options};
 use super::checks::fmt_num;
-use super::engine::Session;
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::kepler::KeplerChief;
 use super::modes::{six, ModalConstants};
+use super::session::Session;
 use crate::astro::dynamics::j2::J2Gravity;
 use crate::astro::dynamics::twobody::TwoBody;
 use crate::astro::integrate::Options as IntegrationOptions;
@@ -23,10 +23,9 @@ use crate::astro::modes::kepler::SphericalModes;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::perturb::{history, ConstantsHistory, HistorySpec, Model};
 use crate::astro::{Result, Vec6};
-use crate::plot::{self, Color, Figure2d, Grid, LineStyle, Series, VLine};
+use crate::plot::{Color, Figure2d, Grid, LineStyle, Series, VLine};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
-use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 /// The script type `ConstantsHistory`: c(t) of one model, shared cheaply between variables.
@@ -158,18 +157,6 @@ fn floats(xs: impl IntoIterator<Item = f64>) -> Array {
     xs.into_iter().map(Dynamic::from_float).collect()
 }
 
-/// A CSV file name inside `dir`: relative, no `..`, `.csv` added when there is no extension.
-pub fn csv_path(dir: &Path, name: &str) -> RhaiResult<PathBuf> {
-    crate::output::resolve(dir, name, "csv")
-        .map_err(|why| runtime_error(format!("write_csv: \"{name}\": {why}")))
-}
-
-/// Write `text` to `path` through a temporary file and a rename (no half-written file).
-fn write_atomic(path: &Path, text: &str) -> RhaiResult<()> {
-    crate::output::write_atomic(path, text.as_bytes())
-        .map_err(|e| runtime_error(format!("write_csv: {}: {e}", path.display())))
-}
-
 const PLOT_KEYS: &[&str] = &["title", "grid", "changes", "labels", "size", "orbit_lines", "legend"];
 
 /// Names of the first colours of [`Color::cycle`], for the key in the title.
@@ -298,12 +285,7 @@ fn plot_constants(
         }
         grid = grid.panel(fig);
     }
-    let dir = session.out_dir.borrow().clone();
-    let path =
-        plot::resolve_in(&dir, file).map_err(|e| runtime_error(format!("plot_constants: {e}")))?;
-    let written =
-        plot::write_svg(&grid, path).map_err(|e| runtime_error(format!("plot_constants: {e}")))?;
-    Ok(written.display().to_string())
+    session.write_svg(file, &grid)
 }
 
 fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
@@ -509,11 +491,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "write_csv",
         ["h: ConstantsHistory", "file: string", "string"],
         "Write the CSV into the output folder (`.csv` added if missing); returns the path.",
-        |h: &mut History, file: &str| {
-            let path = csv_path(&s.out_dir.borrow(), file)?;
-            write_atomic(&path, &h.0.to_csv())?;
-            Ok(path.display().to_string())
-        }
+        |h: &mut History, file: &str| { s.write_output(file, "csv", h.0.to_csv().as_bytes()) }
     );
     // h1 - h2: sample by sample; h - c: a constant vector (ModalConstants, Vec or array)
     // subtracted from every sample, e.g. `h - h.first` for the changes.

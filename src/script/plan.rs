@@ -3,10 +3,10 @@
 //! (B&S Section III.B-C). The numerics are [`crate::astro::control`].
 
 use super::args::{number, vector, Options};
-use super::engine::Session;
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::kepler::KeplerChief;
 use super::modes::{six, Modes};
+use super::session::Session;
 use super::vecmat::{Matrix, Vector};
 use crate::astro::control::grid;
 use crate::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions, ImpulsiveSolution};
@@ -165,16 +165,6 @@ fn mat3_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat3> {
         return Err(runtime_error(format!("{what}: a diagonal needs 3 numbers")));
     }
     Ok(Mat3::from_diagonal(&Vec3::new(d[0], d[1], d[2])))
-}
-
-/// A plain relative file name inside the output folder with the extension `ext`, written
-/// atomically (temporary file in the same folder, then rename).
-fn write_output(session: &Session, name: &str, ext: &str, text: &str) -> RhaiResult<String> {
-    let path = crate::output::resolve(&session.out_dir.borrow(), name, ext)
-        .map_err(|why| runtime_error(format!("`{name}`: {why}")))?;
-    crate::output::write_atomic(&path, text.as_bytes())
-        .map_err(|e| runtime_error(format!("cannot write {}: {e}", path.display())))?;
-    Ok(path.display().to_string())
 }
 
 fn burns_array(plan: &ManeuverPlan) -> Array {
@@ -553,7 +543,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     let s = session.clone();
     reg!(engine, "to_csv", ["plan: ManeuverPlan", "file: string", "string"],
         "Write the burns as CSV (t, dv_x, dv_y, dv_z, dv, dc1..dc6) into the output folder; returns the path.",
-        |p: &mut PlanScript, file: &str| { write_output(&s, file, "csv", &p.plan.to_csv()) });
+        |p: &mut PlanScript, file: &str| { s.write_output(file, "csv", p.plan.to_csv().as_bytes()) });
     let s = session.clone();
     reg!(engine, "to_json", ["plan: ManeuverPlan", "file: string", "string"],
         "Write the plan as JSON (burns, constants, total, warnings, and the optimiser's certificate) into the output folder.",
@@ -571,7 +561,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 json["condition"] = serde_json::json!(k);
             }
             let text = serde_json::to_string_pretty(&json).map_err(|e| runtime_error(e.to_string()))?;
-            write_output(&s, file, "json", &text)
+            s.write_output(file, "json", text.as_bytes())
         });
     reg!(
         engine,

@@ -3,11 +3,10 @@
 //! option maps.
 
 use super::args::{number, vector, Options};
-use super::engine::Session;
 use super::errors::{runtime_error, RhaiResult};
+use super::session::Session;
 use crate::plot::{
-    self, Color, Figure2d, Figure3d, Grid, LineStyle, MarkerShape, Markers, PlotError, Series,
-    VLine,
+    Color, Figure2d, Figure3d, Grid, LineStyle, MarkerShape, Markers, Series, VLine,
 };
 use rhai::{Array, Dynamic, Engine, Map};
 use std::rc::Rc;
@@ -48,10 +47,6 @@ const PANEL_KEYS: &[&str] = &[
 const SERIES_KEYS: &[&str] = &["label", "x", "y", "z", "points", "style", "color", "width"];
 const MARKER_KEYS: &[&str] = &["label", "x", "y", "z", "points", "shape", "color", "size"];
 
-fn plot_err(e: PlotError) -> Box<rhai::EvalAltResult> {
-    runtime_error(format!("plot: {e}"))
-}
-
 fn plot_map(session: &Session, map: &Map) -> RhaiResult<String> {
     let kind = match map.get("kind") {
         Some(k) => k
@@ -61,43 +56,36 @@ fn plot_map(session: &Session, map: &Map) -> RhaiResult<String> {
         None if map.contains_key("grid") || map.contains_key("panels") => "grid".to_string(),
         None => "2d".to_string(),
     };
-    let file = |o: &Options| -> RhaiResult<std::path::PathBuf> {
+    let file = |o: &Options| -> RhaiResult<String> {
         if !o.has("file") {
             return Err(runtime_error("plot: missing option `file` (e.g. file: \"fig.svg\")"));
         }
-        let name = o.string_or("file", "")?;
-        let dir = session.out_dir.borrow().clone();
-        plot::resolve_in(&dir, &name).map_err(plot_err)
+        o.string_or("file", "")
     };
-    let written = match kind.as_str() {
+    match kind.as_str() {
         "2d" => {
             let o = Options::new(map, "plot", FIG2D_KEYS)?;
-            let path = file(&o)?;
+            let file = file(&o)?;
             let mut fig = figure2d(&o, "plot")?;
             if let Some((w, h)) = size(&o)? {
                 fig = fig.size(w, h);
             }
-            plot::write_svg(&fig, path)
+            session.write_svg(&file, &fig)
         }
         "3d" => {
             let o = Options::new(map, "plot (3d)", FIG3D_KEYS)?;
-            let path = file(&o)?;
-            let fig = figure3d(&o)?;
-            plot::write_svg(&fig, path)
+            let file = file(&o)?;
+            session.write_svg(&file, &figure3d(&o)?)
         }
         "grid" => {
             let o = Options::new(map, "plot (grid)", GRID_KEYS)?;
-            let path = file(&o)?;
-            let grid = grid(&o)?;
-            plot::write_svg(&grid, path)
+            let file = file(&o)?;
+            session.write_svg(&file, &grid(&o)?)
         }
         other => {
-            return Err(runtime_error(format!(
-                "plot: unknown kind \"{other}\" (known: 2d, 3d, grid)"
-            )))
+            Err(runtime_error(format!("plot: unknown kind \"{other}\" (known: 2d, 3d, grid)")))
         }
-    };
-    Ok(written.map_err(plot_err)?.display().to_string())
+    }
 }
 
 fn figure2d(o: &Options, ctx: &str) -> RhaiResult<Figure2d> {

@@ -3,12 +3,12 @@
 //! `c: ...`, the weighted modes c_i psi_i(t) that sum to a relative orbit (Fig. 5-6).
 
 use super::args::{vector, Options};
-use super::engine::Session;
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::{six, Modes};
+use super::session::Session;
 use crate::astro::modes::sweep::sample_times;
 use crate::astro::{Mat6, Vec6};
-use crate::plot::{self, Color, Figure2d, Figure3d, MarkerShape, Markers, Series};
+use crate::plot::{Color, Figure2d, Figure3d, MarkerShape, Markers, Series};
 use rhai::{Dynamic, Engine, Map};
 use std::rc::Rc;
 
@@ -139,9 +139,6 @@ fn plot_modes(session: &Session, m: &Modes, file: &str, map: &Map) -> RhaiResult
     };
     let equal = o.bool_or("equal", true)?;
     let chief = o.bool_or("chief", false)?;
-    let dir = session.out_dir.borrow().clone();
-    let path =
-        plot::resolve_in(&dir, file).map_err(|e| runtime_error(format!("plot_modes: {e}")))?;
     let size = match o.get("size") {
         Some(v) => {
             let s = vector(v, "plot_modes: size")?;
@@ -180,7 +177,7 @@ fn plot_modes(session: &Session, m: &Modes, file: &str, map: &Map) -> RhaiResult
         if let Some((w, h)) = size {
             fig = fig.size(w, h);
         }
-        plot::write_svg(&fig, path)
+        session.write_svg(file, &fig)
     } else {
         let mut fig = Figure2d::new(title)
             .x_label(format!("x (radial) [{unit}]"))
@@ -213,7 +210,7 @@ fn plot_modes(session: &Session, m: &Modes, file: &str, map: &Map) -> RhaiResult
         if let Some((w, h)) = size {
             fig = fig.size(w, h);
         }
-        plot::write_svg(&fig, path)
+        session.write_svg(file, &fig)
     };
-    written.map(|p| p.display().to_string()).map_err(|e| runtime_error(format!("plot_modes: {e}")))
+    written
 }

@@ -2,9 +2,9 @@
 //! Absolute paths and `..` are refused, so a script cannot read outside its folder.
 
 use super::errors::SourceMap;
+use super::session::Session;
 use rhai::{Engine, EvalAltResult, Module, ModuleResolver, Position, Scope, Shared};
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 use std::rc::Rc;
 
@@ -25,18 +25,18 @@ pub struct Resolver {
     pub script_dir: Rc<RefCell<Option<PathBuf>>>,
     /// Where module sources are recorded for error messages.
     pub sources: Rc<RefCell<SourceMap>>,
-    cache: RefCell<HashMap<String, Shared<Module>>>,
+    /// The session, which keeps the loaded modules.
+    session: Rc<Session>,
 }
 
 impl Resolver {
-    /// A resolver sharing the engine's script folder and source map.
-    pub fn new(script_dir: Rc<RefCell<Option<PathBuf>>>, sources: Rc<RefCell<SourceMap>>) -> Self {
-        Resolver { script_dir, sources, cache: RefCell::new(HashMap::new()) }
-    }
-
-    /// Forget loaded modules (`:clear` in the REPL, or a new script).
-    pub fn clear(&self) {
-        self.cache.borrow_mut().clear();
+    /// A resolver sharing the engine's script folder, source map and session.
+    pub fn new(
+        script_dir: Rc<RefCell<Option<PathBuf>>>,
+        sources: Rc<RefCell<SourceMap>>,
+        session: Rc<Session>,
+    ) -> Self {
+        Resolver { script_dir, sources, session }
     }
 
     fn locate(&self, path: &str) -> Result<(String, String), String> {
@@ -83,8 +83,8 @@ impl ModuleResolver for Resolver {
         let (file, text) = self
             .locate(path)
             .map_err(|msg| Box::new(EvalAltResult::ErrorRuntime(msg.into(), pos)))?;
-        if let Some(m) = self.cache.borrow().get(&file) {
-            return Ok(m.clone());
+        if let Some(m) = self.session.module(&file) {
+            return Ok(m);
         }
         self.sources.borrow_mut().insert_module(path, &file, &text);
         let mut ast = engine.compile(&text).map_err(|e| {
@@ -94,7 +94,7 @@ impl ModuleResolver for Resolver {
         let module = Module::eval_ast_as_new(Scope::new(), &ast, engine)
             .map_err(|e| Box::new(EvalAltResult::ErrorInModule(path.to_string(), e, pos)))?;
         let module: Shared<Module> = module.into();
-        self.cache.borrow_mut().insert(file, module.clone());
+        self.session.keep_module(&file, module.clone());
         Ok(module)
     }
 }

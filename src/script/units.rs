@@ -5,7 +5,7 @@ use crate::astro::constants::DAY;
 use rhai::{Dynamic, Engine};
 
 /// Register the unit helpers. Each accepts integers or floats.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
     reg!(
         engine,
         "deg",

@@ -98,7 +98,7 @@ fn elementwise(
 }
 
 /// Register `Vec`, `Mat` and their functions.
-pub fn register(engine: &mut Engine) {
+pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
     engine.register_type_with_name::<Vector>("Vec");
     engine.register_type_with_name::<Matrix>("Mat");
     engine.register_iterator::<Vector>();
