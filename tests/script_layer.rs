@@ -67,13 +67,12 @@ fn clear_forgets_the_checks_every_cache_and_the_modules() {
         let orbit = em.family(\"dro\", #{}).at(10);
         orbit.geometric();
         check(\"one\", 1, 1, 0);";
-    relmo.eval("<t>", &mut Scope::new(), code).unwrap();
+    let _ = relmo.eval("<t>", &mut Scope::new(), code).unwrap();
     let held = relmo.session.held();
     assert_eq!(held, Held { checks: 1, families: 1, geometric: 1, modules: 1 });
     // A second request is served from the cache, not rebuilt.
-    relmo
-        .eval("<t>", &mut Scope::new(), "cr3bp(\"earth-moon\").family(\"dro\", #{})")
-        .unwrap();
+    let _ =
+        relmo.eval("<t>", &mut Scope::new(), "cr3bp(\"earth-moon\").family(\"dro\", #{})").unwrap();
     assert_eq!(relmo.session.held().families, 1);
     relmo.clear();
     assert_eq!(relmo.session.held(), Held { checks: 0, families: 0, geometric: 0, modules: 0 });
@@ -98,4 +97,65 @@ fn the_repl_clear_command_resets_the_session() {
     let (before, after) = stdout.split_once("cleared").expect("the REPL says cleared");
     assert!(before.contains("checks: 1 of 1 within tolerance"), "{stdout}");
     assert!(after.contains("checks: 0 of 0 within tolerance"), "{stdout}");
+}
+
+fn value(code: &str) -> rhai::Dynamic {
+    engine().eval("<t>", &mut Scope::new(), code).unwrap_or_else(|e| panic!("{code}: {e}"))
+}
+
+const MODES: &str =
+    "let m = kepler(#{ a: 8600, e: 0.2, i: 0.4, f: 1 }).modes(); let c = [1, 0, 0, 0, 0, 0];";
+
+#[test]
+fn a_count_is_a_whole_number_in_its_range_everywhere() {
+    for ok in ["400", "400.0"] {
+        let n = value(&format!("{MODES} m.trajectory(c, #{{ points: {ok} }}).t.len()"));
+        assert_eq!(n.as_int().unwrap(), 400, "points: {ok}");
+    }
+    for bad in ["400.5", "-3", "1", "2000000"] {
+        let e = error(&format!("{MODES} m.trajectory(c, #{{ points: {bad} }})"));
+        assert!(e.message.starts_with("trajectory: option `points` = "), "{e}");
+        assert!(e.message.ends_with("must be a whole number in 2..=1000000"), "{e}");
+    }
+    // The plan options and the positional forms read counts the same way (they used to refuse
+    // 11.0, or accept 2.5 by truncation).
+    let lqr = format!("{MODES} m.lqr(c, [0, 0, 0, 0, 0, 0], #{{ from: 0, to: 100, r: 1, samples: 11.0 }}).times.len()");
+    assert_eq!(value(&lqr).as_int().unwrap(), 11);
+    let x0 = "[1.070065584137696, 0, 0.201560570477268, 0, -0.186035812031924, 0]";
+    let n = value(&format!("cr3bp(\"earth-moon\").trajectory({x0}, 1.0, 10.0).len()"));
+    assert_eq!(n.as_int().unwrap(), 10);
+    let e = error(&format!("cr3bp(\"earth-moon\").trajectory({x0}, 1.0, 2.5)"));
+    assert!(e.message.contains("points = 2.5 must be a whole number in 2..=1000000"), "{e}");
+}
+
+#[test]
+fn a_figure_size_is_whole_pixels_in_one_range() {
+    let series = "series: [#{ x: [0, 1], y: [0, 1] }]";
+    for size in ["[640.5, 480]", "[50, 480]", "[640]"] {
+        let e = error(&format!("plot(#{{ file: \"s.svg\", size: {size}, {series} }})"));
+        assert!(
+            e.message
+                .contains("option `size` must be [width, height], whole pixels in 100..=20000"),
+            "{size}: {e}"
+        );
+    }
+    let e = error(&format!("{MODES} plot_modes(m, \"s.svg\", #{{ size: [640.5, 480] }})"));
+    assert!(e.message.starts_with("plot_modes: option `size` must be"), "{e}");
+}
+
+#[test]
+fn modal_constants_divide_by_an_integer_as_by_a_float() {
+    let c =
+        "let c = kepler(#{ a: 8600, e: 0.2, i: 0.4, f: 1 }).modes().constants([1, 2, 3, 4, 5, 6]);";
+    let a = value(&format!("{c} (c / 2)[3]")).as_float().unwrap();
+    let b = value(&format!("{c} (c / 2.0)[3]")).as_float().unwrap();
+    assert_eq!(a, b);
+    assert!(a != 0.0);
+}
+
+#[test]
+fn vec_and_mat_sizes_are_capped_by_the_array_limit() {
+    assert!(error("zeros(20000000)").message.contains("n = 20000000 must be in 0..=10000000"));
+    assert!(error("identity(100000)").message.contains("n = 100000 must be in 0..=3162"));
+    assert_eq!(value("identity(3).rows()").as_int().unwrap(), 3);
 }

@@ -7,11 +7,11 @@
 //! LVLH relative states q = (rho, rho')); printing converts to km, m/s, rad/s. Times are
 //! measured from the orbit's epoch (`orbit.state0`).
 
-use super::args::{fixed, number, vector, Options};
+use super::convert::{floats, number, state, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::options::{count, Options, POINTS};
 use super::periodic::Orbit;
 use super::session::Session;
-use super::vecmat::{Matrix, Vector};
 use crate::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem, Transfer};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::elements::geometric::{
@@ -19,7 +19,6 @@ use crate::astro::elements::geometric::{
 };
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::Vec6;
-use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::rc::Rc;
 
@@ -66,13 +65,9 @@ fn geometric_of(session: &Session, orbit: &Orbit, choice: ModeChoice) -> RhaiRes
 }
 
 fn geometric_opts(session: &Session, orbit: &Orbit, opts: &Map) -> RhaiResult<Geometric> {
-    let o = Options::new(opts, "geometric", &["mode"])?;
+    let o = Options::new(opts, &["mode"])?;
     let choice = ModeChoice::parse(&o.string_or("mode", "default")?).script()?;
     geometric_of(session, orbit, choice)
-}
-
-fn vec6(x: &Vec6) -> Vector {
-    Vector::from_slice(x.as_slice())
 }
 
 const GEOMETRIC_KEYS: [&str; 6] = ["h", "eps", "theta", "hdot", "epsdot", "thetadot"];
@@ -98,7 +93,7 @@ fn elements_arg(value: &Dynamic, what: &str) -> RhaiResult<Nonsingular> {
         )));
     }
     let keys: &[&str] = if non { &NONSINGULAR_KEYS } else { &GEOMETRIC_KEYS };
-    let o = Options::new(&map, what, keys)?;
+    let o = Options::within(&map, what, keys)?;
     let mut v = Vec6::zeros();
     for (i, k) in keys.iter().enumerate() {
         v[i] = o.number_or(k, 0.0)?;
@@ -114,13 +109,9 @@ fn elements_value(g: &Geometric, w: Nonsingular) -> Elements {
     Elements { w, lu: g.model.lu(), tu: g.model.tu() }
 }
 
-fn state_arg(x: &Dynamic, what: &str) -> RhaiResult<Vec6> {
-    fixed::<6>(x, what)
-}
-
 fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<Elements> {
-    let q = state_arg(x, "elements: state")?;
-    let t = number(t, "elements: t")?;
+    let q = state(x, "state")?;
+    let t = number(t, "t")?;
     let w = g.ge.nonsingular(&q, t).script()?;
     // The geometric set is undefined at eps = 0: say so here, pointing to the non-singular one.
     w.to_elements().script()?;
@@ -128,15 +119,15 @@ fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<
 }
 
 fn nonsingular_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<Elements> {
-    let q = state_arg(x, "nonsingular_elements: state")?;
-    let t = number(t, "nonsingular_elements: t")?;
+    let q = state(x, "state")?;
+    let t = number(t, "t")?;
     Ok(elements_value(g, g.ge.nonsingular(&q, t).script()?))
 }
 
 fn state_at(g: &Geometric, el: &Dynamic, t: &Dynamic) -> RhaiResult<Vector> {
-    let w = elements_arg(el, "state_from_elements: elements")?;
-    let t = number(t, "state_from_elements: t")?;
-    Ok(vec6(&g.ge.state_from_nonsingular(&w, t).script()?))
+    let w = elements_arg(el, "elements")?;
+    let t = number(t, "t")?;
+    Ok(Vector::from(&g.ge.state_from_nonsingular(&w, t).script()?))
 }
 
 fn describe_geometric(g: &Geometric) -> String {
@@ -177,27 +168,20 @@ fn axis_name(a: Axis) -> &'static str {
 /// Natural motion from elements: `points` samples over [t0, t1] of the nonlinear (or, with
 /// `linear: true`, linearised) relative motion, with the elements at each sample.
 fn natural(g: &Geometric, opts: &Map) -> RhaiResult<Map> {
-    let o = Options::new(opts, "natural", &["from", "t0", "t1", "revs", "points", "linear"])?;
-    let from = o
-        .get("from")
-        .ok_or_else(|| runtime_error("natural: missing option `from` (elements at t0)"))?;
-    let w0 = elements_arg(from, "natural: from")?;
+    let o = Options::new(opts, &["from", "t0", "t1", "revs", "points", "linear"])?;
+    let w0 = elements_arg(o.require("from", "(elements at t0)")?, "option `from`")?;
     let t0 = o.number_or("t0", 0.0)?;
     let t1 = match (o.number_opt("t1")?, o.number_opt("revs")?) {
         (Some(t1), None) => t1,
         (None, Some(r)) => t0 + r * g.ge.period(),
         (None, None) => t0 + g.ge.period(),
-        _ => return Err(runtime_error("natural: give t1 or revs, not both")),
+        _ => return Err(runtime_error("give t1 or revs, not both")),
     };
-    let points = o.number_or("points", 1001.0)?;
-    if !(2.0..=1e6).contains(&points) {
-        return Err(runtime_error(format!("natural: points = {points} must be in 2..=1000000")));
-    }
-    let run =
-        g.ge.natural_motion(&w0, t0, t1, points as usize, o.bool_or("linear", false)?).script()?;
+    let points = o.count("points", 1001, POINTS)?;
+    let run = g.ge.natural_motion(&w0, t0, t1, points, o.bool_or("linear", false)?).script()?;
     let mut m = Map::new();
     let ts: Array = run.iter().map(|s| Dynamic::from_float(s.0)).collect();
-    let qs: Array = run.iter().map(|s| Dynamic::from(vec6(&s.1))).collect();
+    let qs: Array = run.iter().map(|s| Dynamic::from(Vector::from(&s.1))).collect();
     let es: Array = run.iter().map(|s| Dynamic::from(elements_value(g, s.2))).collect();
     m.insert("t".into(), Dynamic::from_array(ts));
     m.insert("states".into(), Dynamic::from_array(qs));
@@ -220,71 +204,70 @@ const SHOOT_KEYS: [&str; 11] = [
 ];
 
 fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<TransferRef> {
-    let o = Options::new(opts, "shoot", &SHOOT_KEYS)?;
+    let o = Options::new(opts, &SHOOT_KEYS)?;
     let t0 = o.number_or("t0", 0.0)?;
     let tof = o.number("tof")?;
     let from = match o.get("from") {
-        Some(v) => elements_arg(v, "shoot: from")?,
+        Some(v) => elements_arg(v, "option `from`")?,
         None => Nonsingular::default(),
     };
     let free: Vec<Quantity> = match o.get("free") {
         Some(v) => v
             .clone()
             .try_cast::<Array>()
-            .ok_or_else(|| runtime_error("shoot: `free` must be an array of names"))?
+            .ok_or_else(|| runtime_error("`free` must be an array of names"))?
             .iter()
             .map(|n| {
                 let s = n.clone().into_string().map_err(|t| {
-                    runtime_error(format!("shoot: free variable names are strings, got {t}"))
+                    runtime_error(format!("free variable names are strings, got {t}"))
                 })?;
                 Quantity::parse(&s).script()
             })
             .collect::<RhaiResult<_>>()?,
         None => {
             return Err(runtime_error(
-                "shoot: missing option `free` (e.g. [\"hdot\", \"epsdot\", \"thetadot\"])",
+                "missing option `free` (e.g. [\"hdot\", \"epsdot\", \"thetadot\"])",
             ))
         }
     };
-    let guess: Vec<f64> = match o.get("guess") {
-        Some(v) => vector(v, "shoot: guess")?.iter().copied().collect(),
-        None => vec![0.0; free.len()],
-    };
+    let guess = o.numbers_opt("guess")?.unwrap_or_else(|| vec![0.0; free.len()]);
     let constraints: Vec<(Quantity, f64)> = match o.get("constraints") {
         Some(v) => {
             let m = v.clone().try_cast::<Map>().ok_or_else(|| {
-                runtime_error(
-                    "shoot: `constraints` must be a map #{ h: 0.0, eps: ..., epsdot: 0.0 }",
-                )
+                runtime_error("`constraints` must be a map #{ h: 0.0, eps: ..., epsdot: 0.0 }")
             })?;
             m.iter()
                 .map(|(k, v)| {
-                    Ok((
-                        Quantity::parse(k).script()?,
-                        number(v, &format!("shoot: constraint {k}"))?,
-                    ))
+                    Ok((Quantity::parse(k).script()?, number(v, &format!("constraint {k}"))?))
                 })
                 .collect::<RhaiResult<_>>()?
         }
-        None => return Err(runtime_error("shoot: missing option `constraints` (arrival values)")),
+        None => return Err(runtime_error("missing option `constraints` (arrival values)")),
     };
+    // Defaults are the core's (ShootingProblem::new, JacobianMethod::default,
+    // integrate::Options::default); an option replaces one of them.
     let mut p = ShootingProblem::new(t0, tof, from, free, guess, constraints);
-    p.tolerance = o.number_or("tol", 1e-11)?;
-    let max_iter = o.number_or("max_iter", 25.0)?;
-    if !(0.0..=1000.0).contains(&max_iter) {
-        return Err(runtime_error(format!("shoot: max_iter = {max_iter} must be in 0..=1000")));
+    p.tolerance = o.number_or("tol", p.tolerance)?;
+    p.max_iterations = o.count("max_iter", p.max_iterations, 0..=1000)?;
+    if let Some(rtol) = o.number_opt("rtol")? {
+        p.integration = IntegrationOptions { rtol, atol: rtol, ..p.integration };
     }
-    p.max_iterations = max_iter as usize;
-    let rtol = o.number_or("rtol", 1e-12)?;
-    p.integration = IntegrationOptions::with_tol(rtol, rtol);
-    p.jacobian = match o.string_or("jacobian", "fd")?.as_str() {
-        "fd" | "finite-difference" => {
-            JacobianMethod::FiniteDifference { relative_step: o.number_or("fd_step", 1e-6)? }
+    let fd_step = o.number_opt("fd_step")?;
+    p.jacobian = match (o.string_opt("jacobian")?.as_deref(), p.jacobian) {
+        (
+            None | Some("fd" | "finite-difference"),
+            JacobianMethod::FiniteDifference { relative_step },
+        ) => JacobianMethod::FiniteDifference { relative_step: fd_step.unwrap_or(relative_step) },
+        (Some("fd" | "finite-difference"), JacobianMethod::Stm) => {
+            let relative_step =
+                fd_step.ok_or_else(|| runtime_error("jacobian \"fd\" needs `fd_step`"))?;
+            JacobianMethod::FiniteDifference { relative_step }
         }
-        "stm" | "analytic" => JacobianMethod::Stm,
-        other => {
+        (Some("stm" | "analytic"), _) => JacobianMethod::Stm,
+        (None, default) => default,
+        (Some(other), _) => {
             return Err(runtime_error(format!(
-                "shoot: jacobian \"{other}\": use \"fd\" (forward differences) or \"stm\""
+                "jacobian \"{other}\": use \"fd\" (forward differences) or \"stm\""
             )))
         }
     };
@@ -307,10 +290,6 @@ fn describe_transfer(t: &TransferRef) -> String {
         t.tr.iterations,
         t.tr.history.last().map_or(f64::NAN, |h| h.norm)
     )
-}
-
-fn floats(xs: &[f64]) -> Array {
-    xs.iter().map(|x| Dynamic::from_float(*x)).collect()
 }
 
 /// Register `Geometric`, `ElementSet`, `Transfer` and the element functions on `Orbit`.
@@ -358,10 +337,10 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["g: Geometric", "t: float", "map"],
         "The normalised eigenvector at t, propagated by E&B Eq. 20: #{ re: Vec, im: Vec } (LVLH).",
         |g: &mut Geometric, t: Dynamic| {
-            let (re, im) = g.ge.eigenvector_at(number(&t, "eigenvector: t")?).script()?;
+            let (re, im) = g.ge.eigenvector_at(number(&t, "t")?).script()?;
             let mut m = Map::new();
-            m.insert("re".into(), Dynamic::from(vec6(&re)));
-            m.insert("im".into(), Dynamic::from(vec6(&im)));
+            m.insert("re".into(), Dynamic::from(Vector::from(&re)));
+            m.insert("im".into(), Dynamic::from(Vector::from(&im)));
             Ok(m)
         }
     );
@@ -371,17 +350,15 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["g: Geometric", "t: float", "Vec"],
         "The target's rotating-frame state at t (periodic).",
         |g: &mut Geometric, t: Dynamic| {
-            Ok(vec6(&g.ge.target_at(number(&t, "target: t")?).script()?))
+            Ok(Vector::from(&g.ge.target_at(number(&t, "t")?).script()?))
         }
     );
     reg!(engine, "ellipse", ["g: Geometric", "eps: float", "t: float", "points: int", "array"],
         "The first-order quasi-periodic relative ellipse of size eps at t (h = 0, theta over one turn, E&B Eq. 21/34): `points` LVLH positions (Vec of 3).",
-        |g: &mut Geometric, eps: Dynamic, t: Dynamic, points: INT| {
-            let eps = number(&eps, "ellipse: eps")?;
-            let t = number(&t, "ellipse: t")?;
-            if !(2..=100_000).contains(&points) {
-                return Err(runtime_error(format!("ellipse: points = {points} must be in 2..=100000")));
-            }
+        |g: &mut Geometric, eps: Dynamic, t: Dynamic, points: Dynamic| {
+            let eps = number(&eps, "eps")?;
+            let t = number(&t, "t")?;
+            let points = count(&points, "points", POINTS)?;
             let plane = g.ge.center_plane(t).script()?;
             Ok((0..points)
                 .map(|k| {
@@ -473,10 +450,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "monodromy",
         ["g: Geometric", "Mat"],
         "The LVLH monodromy (E&B Eq. 18-19).",
-        |g: &mut Geometric| {
-            let m = g.ge.monodromy();
-            Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| m[(i, j)])))
-        }
+        |g: &mut Geometric| { Ok(Matrix::from(&g.ge.monodromy())) }
     );
     reg!(
         engine,
@@ -577,10 +551,10 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 .map(|b| {
                     let mut m = Map::new();
                     m.insert("t".into(), Dynamic::from_float(b.t));
-                    m.insert("dv".into(), Dynamic::from(Vector::from_slice(b.dv.as_slice())));
+                    m.insert("dv".into(), Dynamic::from(Vector::from(&b.dv)));
                     m.insert("dv_norm".into(), Dynamic::from_float(b.dv.norm()));
                 m.insert("dv_mps".into(), Dynamic::from_float(b.dv.norm() * mps));
-                m.insert("dc".into(), Dynamic::from(Vector::from_slice(b.dc.as_slice())));
+                m.insert("dc".into(), Dynamic::from(Vector::from(&b.dc)));
                     Dynamic::from_map(m)
                 })
                 .collect::<Array>())
@@ -622,8 +596,11 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 .iter()
                 .map(|h| {
                     let mut m = Map::new();
-                    m.insert("free".into(), Dynamic::from_array(floats(&h.free)));
-                    m.insert("constraints".into(), Dynamic::from_array(floats(&h.constraints)));
+                    m.insert("free".into(), Dynamic::from_array(floats(h.free.iter().copied())));
+                    m.insert(
+                        "constraints".into(),
+                        Dynamic::from_array(floats(h.constraints.iter().copied())),
+                    );
                     m.insert("norm".into(), Dynamic::from_float(h.norm));
                     Dynamic::from_map(m)
                 })
@@ -636,7 +613,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "free",
         "array",
         "The converged free variables.",
-        |t: &mut TransferRef| { Ok(floats(&t.tr.free)) }
+        |t: &mut TransferRef| { Ok(floats(t.tr.free.iter().copied())) }
     );
     getter!(
         engine,
@@ -644,7 +621,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "departure_state",
         "Vec",
         "LVLH state after the first burn.",
-        |t: &mut TransferRef| { Ok(vec6(&t.tr.departure_state)) }
+        |t: &mut TransferRef| { Ok(Vector::from(&t.tr.departure_state)) }
     );
     getter!(
         engine,
@@ -652,7 +629,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "arrival_state",
         "Vec",
         "LVLH state at arrival, before the second burn.",
-        |t: &mut TransferRef| { Ok(vec6(&t.tr.arrival_state)) }
+        |t: &mut TransferRef| { Ok(Vector::from(&t.tr.arrival_state)) }
     );
     getter!(
         engine,
@@ -660,7 +637,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "final_state",
         "Vec",
         "LVLH state after the second burn.",
-        |t: &mut TransferRef| { Ok(vec6(&t.tr.final_state)) }
+        |t: &mut TransferRef| { Ok(Vector::from(&t.tr.final_state)) }
     );
     getter!(engine, "Transfer", "t0", "float", "Departure time, TU.", |t: &mut TransferRef| {
         Ok(t.tr.plan.burns[0].t)
@@ -673,18 +650,14 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "trajectory",
         ["transfer: Transfer", "points: int", "array"],
         "LVLH relative states at `points` evenly spaced times of the transfer arc.",
-        |t: &mut TransferRef, points: INT| {
-            if !(2..=1_000_000).contains(&points) {
-                return Err(runtime_error(format!(
-                    "trajectory: points = {points} must be in 2..=1000000"
-                )));
-            }
+        |t: &mut TransferRef, points: Dynamic| {
+            let points = count(&points, "points", POINTS)?;
             let sol = &t.tr.trajectory;
             let (t0, t1) = (sol.solution.t0(), sol.solution.t1());
             (0..points)
                 .map(|k| {
                     let tk = t0 + (t1 - t0) * k as f64 / (points - 1) as f64;
-                    sol.relative_at(tk).script().map(|q| Dynamic::from(vec6(&q)))
+                    sol.relative_at(tk).script().map(|q| Dynamic::from(Vector::from(&q)))
                 })
                 .collect::<RhaiResult<Array>>()
         }

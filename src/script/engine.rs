@@ -1,9 +1,9 @@
 //! The one engine builder: every type and function is registered here, with the sandbox
 //! limits, the stdlib resolver and the prelude.
 
-use super::args::finite;
 use super::checks::{self, CheckRow};
-use super::errors::{runtime_error, ScriptError, SourceMap};
+use super::convert::{finite, number};
+use super::errors::{runtime_error, Failure, ScriptError, SourceMap};
 use super::resolver::{Resolver, STDLIB};
 use super::session::Session;
 use rhai::{Dynamic, Engine, Module, Scope, AST};
@@ -50,7 +50,7 @@ impl Relmo {
             .set_max_call_levels(64)
             .set_max_expr_depths(128, 64)
             .set_max_string_size(16 * 1024 * 1024)
-            .set_max_array_size(10_000_000)
+            .set_max_array_size(super::vecmat::MAX_COMPONENTS)
             .set_max_map_size(1_000_000)
             .set_max_modules(256);
 
@@ -248,7 +248,7 @@ pub struct FunctionDoc {
 /// Register every relmo type and function. Each exposed type has its own file; add new
 /// ones here.
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
-    super::errors::register(engine, session);
+    register_errors(engine);
     super::vecmat::register(engine, session);
     super::units::register(engine, session);
     super::cr3bp::register(engine, session);
@@ -263,16 +263,35 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     register_checks(engine, session);
 }
 
+/// The `Error` type that a script's `catch (e)` receives from a failed binding.
+fn register_errors(engine: &mut Engine) {
+    engine.register_type_with_name::<Failure>("Error");
+    reg!(engine, to_string, ["error: Error", "string"], "The message.", |e: &mut Failure| {
+        Ok(e.to_string())
+    });
+    getter!(engine, "Error", "message", "string", "The message.", |e: &mut Failure| {
+        Ok(e.to_string())
+    });
+    getter!(
+        engine,
+        "Error",
+        "function",
+        "string",
+        "The function that failed.",
+        |e: &mut Failure| { Ok(e.function.to_string()) }
+    );
+}
+
 fn register_checks(engine: &mut Engine, session: &Rc<Session>) {
     let s = session.clone();
     reg!(engine, "check", ["label: string", "value: float", "expected: float", "tol: float", "bool"],
         "Record a paper check: passes when |value - expected| <= tol. `relmo run` prints the table and exits 1 if any fails.",
         |label: &str, value: Dynamic, expected: Dynamic, tol: Dynamic| {
-            let value = super::args::number(&value, "check: value")?;
-            let expected = finite(&expected, "check: expected")?;
-            let tol = finite(&tol, "check: tol")?;
+            let value = number(&value, "value")?;
+            let expected = finite(&expected, "expected")?;
+            let tol = finite(&tol, "tol")?;
             if tol < 0.0 {
-                return Err(runtime_error(format!("check: tol = {tol} must be >= 0")));
+                return Err(runtime_error(format!("tol = {tol} must be >= 0")));
             }
             let row = CheckRow { label: label.to_string(), paper: expected, relmo: value, tol };
             println!("{}", row.line());

@@ -220,28 +220,6 @@ pub fn guard_operator<T>(op: &'static str, body: impl FnOnce() -> RhaiResult<T>)
     run_guarded(op, false, body)
 }
 
-/// Register the `Error` type that a script's `catch (e)` receives from a failed binding.
-pub fn register(engine: &mut rhai::Engine, _session: &std::rc::Rc<super::session::Session>) {
-    engine.register_type_with_name::<Failure>("Error");
-    reg!(engine, "to_string", ["error: Error", "string"], "The message.", |e: &mut Failure| {
-        Ok(e.to_string())
-    });
-    reg!(engine, "to_debug", ["error: Error", "string"], "The message.", |e: &mut Failure| {
-        Ok(e.to_string())
-    });
-    getter!(engine, "Error", "message", "string", "The message.", |e: &mut Failure| {
-        Ok(e.to_string())
-    });
-    getter!(
-        engine,
-        "Error",
-        "function",
-        "string",
-        "The function that failed.",
-        |e: &mut Failure| { Ok(e.function.to_string()) }
-    );
-}
-
 /// A script failure ready to print: where, what, and the offending line.
 #[derive(Debug, Clone)]
 pub struct ScriptError {

@@ -1,10 +1,12 @@
 //! `kepler(#{...})`: a Keplerian (optionally J2-perturbed) chief orbit with its period, states,
 //! exact deputies from element differences, and the LVLH linear STM.
 
-use super::args::{number, Options};
+use super::checks::fmt_num;
+use super::convert::{number, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
-use super::vecmat::{Matrix, Vector};
+use super::options::Options;
+use super::session::Session;
 use crate::astro::constants::{self, Body};
 use crate::astro::dynamics::j2::J2Gravity;
 use crate::astro::dynamics::relative::{propagate_lvlh_stm, GravityModel};
@@ -19,7 +21,6 @@ use crate::astro::modes::cw::CwModes;
 use crate::astro::modes::kepler::{nearby_chief, SphericalModes};
 use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::{Result, Vec6};
-use nalgebra::DMatrix;
 use rhai::{Dynamic, Engine, Map};
 use std::rc::Rc;
 
@@ -73,7 +74,7 @@ impl KeplerChief {
 }
 
 fn delta_from(map: &Map) -> RhaiResult<DeltaElements> {
-    let o = Options::new(map, "deputy", &["da", "de", "di", "draan", "dargp", "df"])?;
+    let o = Options::within(map, "delta", &["da", "de", "di", "draan", "dargp", "df"])?;
     DeltaElements::new(
         o.number_or("da", 0.0)?,
         o.number_or("de", 0.0)?,
@@ -157,25 +158,21 @@ fn wrap<F: FundamentalSolutions + 'static>(
 }
 
 fn modes_with(chief: &KeplerChief, kind: &str, map: &Map) -> RhaiResult<Modes> {
-    let o = Options::new(map, "modes", &["normalize", "epsilon"])?;
+    let o = Options::new(map, &["normalize", "epsilon"])?;
     chief_modes(chief, kind, o.bool_or("normalize", true)?, o.number_opt("epsilon")?)
 }
 
-fn vec6(x: &Vec6) -> Vector {
-    Vector::from_slice(x.as_slice())
-}
-
 /// Register `kepler(...)` and the `Kepler` type.
-pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
+pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     engine.register_type_with_name::<KeplerChief>("Kepler");
     reg!(engine, "kepler", ["elements: map", "Kepler"],
         "A chief orbit from elements: `kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion.",
         |map: Map| {
-            let o = Options::new(&map, "kepler", &["a", "e", "i", "raan", "argp", "f", "body", "j2"])?;
+            let o = Options::new(&map, &["a", "e", "i", "raan", "argp", "f", "body", "j2"])?;
             let name = o.string_or("body", "earth")?;
             let body = constants::body(&name).ok_or_else(|| {
                 let known: Vec<&str> = constants::BODIES.iter().map(|b| b.name).collect();
-                runtime_error(format!("kepler: unknown body \"{name}\" (known: {})", known.join(", ")))
+                runtime_error(format!("unknown body \"{name}\" (known: {})", known.join(", ")))
             })?;
             let elements = Elements::new(
                 o.number("a")?,
@@ -259,7 +256,7 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         "state0",
         "Vec",
         "Inertial state at the epoch [km, km/s].",
-        |c: &mut KeplerChief| { Ok(vec6(&c.elements.to_state(c.body.mu))) }
+        |c: &mut KeplerChief| { Ok(Vector::from(&c.elements.to_state(c.body.mu))) }
     );
     reg!(
         engine,
@@ -267,30 +264,29 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         ["chief: Kepler", "t: float", "Vec"],
         "Inertial chief state t seconds after the epoch (Kepler's equation, or DOP853 with J2).",
         |c: &mut KeplerChief, t: Dynamic| {
-            c.state_at(number(&t, "state_at: t")?).script().map(|x| vec6(&x))
+            c.state_at(number(&t, "t")?).script().map(Vector::from)
         }
     );
     reg!(engine, "deputy", ["chief: Kepler", "delta: map", "Vec"],
         "Exact (nonlinear) LVLH state [km, km/s] of a deputy whose elements differ by `#{ da, de, di, draan, dargp, df }` (df: true anomaly), at the epoch.",
         |c: &mut KeplerChief, delta: Map| {
             let d = delta_from(&delta)?;
-            deputy_lvlh_at_epoch(c.model().as_ref(), &c.elements, &d).script().map(|x| vec6(&x))
+            deputy_lvlh_at_epoch(c.model().as_ref(), &c.elements, &d).script().map(Vector::from)
         });
     reg!(engine, "deputy", ["chief: Kepler", "delta: map", "t: float", "Vec"],
         "Exact LVLH state of the deputy t seconds after the epoch, both orbits propagated (two-body or J2).",
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
-            let t = number(&t, "deputy: t")?;
-            c.truth(&d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(|x| vec6(&x))
+            let t = number(&t, "t")?;
+            c.truth(&d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(Vector::from)
         });
     reg!(engine, "stm", ["chief: Kepler", "t0: float", "t: float", "Mat"],
         "The LVLH linear state transition matrix Phi(t, t0) of relative motion about this chief (with J2 if the chief has it).",
         |c: &mut KeplerChief, t0: Dynamic, t: Dynamic| {
-            let (t0, t) = (number(&t0, "stm: t0")?, number(&t, "stm: t")?);
+            let (t0, t) = (number(&t0, "t0")?, number(&t, "t")?);
             let chief0 = c.state_at(t0).script()?;
             let stm = propagate_lvlh_stm(c.model().as_ref(), t0, &chief0, t, &IntegrationOptions::default()).script()?;
-            let phi = stm.final_stm();
-            Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| phi[(i, j)])))
+            Ok(Matrix::from(&stm.final_stm()))
         });
     reg!(engine, "modes", ["chief: Kepler", "Modes"],
         "The chief's modes, normalised (B&S Eq. 26): spherical Keplerian modes (Eq. 17-25), or CW modes (Eq. 15) for e = 0.",
@@ -303,14 +299,7 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         |c: &mut KeplerChief, kind: &str, options: Map| modes_with(c, kind, &options));
     reg!(
         engine,
-        "to_string",
-        ["chief: Kepler", "string"],
-        "Readable summary.",
-        |c: &mut KeplerChief| { Ok(describe(c)) }
-    );
-    reg!(
-        engine,
-        "to_debug",
+        to_string,
         ["chief: Kepler", "string"],
         "Readable summary.",
         |c: &mut KeplerChief| { Ok(describe(c)) }
@@ -323,12 +312,12 @@ fn describe(c: &KeplerChief) -> String {
         "Kepler chief about {}{}: a = {} km, e = {}, i = {} deg, raan = {} deg, argp = {} deg, f = {} deg; period = {} s",
         c.body.name,
         if c.j2 { " with J2" } else { "" },
-        super::checks::fmt_num(el.a),
-        super::checks::fmt_num(el.e),
-        super::checks::fmt_num(el.i.to_degrees()),
-        super::checks::fmt_num(el.raan.to_degrees()),
-        super::checks::fmt_num(el.argp.to_degrees()),
-        super::checks::fmt_num(el.f.to_degrees()),
-        super::checks::fmt_num(el.period(c.body.mu)),
+        fmt_num(el.a),
+        fmt_num(el.e),
+        fmt_num(el.i.to_degrees()),
+        fmt_num(el.raan.to_degrees()),
+        fmt_num(el.argp.to_degrees()),
+        fmt_num(el.f.to_degrees()),
+        fmt_num(el.period(c.body.mu)),
     )
 }

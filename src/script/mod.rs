@@ -6,8 +6,9 @@
 //! | [`engine`] | the builder, sandbox limits, running files and snippets, `relmo doc` |
 //! | [`session`] | state shared by the bindings: output files, checks, caches (`:clear`) |
 //! | [`errors`] | `file:line:col` messages with the source line and a caret; panic guard |
-//! | [`args`] | numbers (integers accepted), vectors or arrays, option maps |
-//! | [`vecmat`] | `Vec` and `Mat` |
+//! | [`convert`] | `Vec`/`Mat` values and the argument readers (numbers, vectors, states, indices) |
+//! | [`options`] | option maps: counts, pixels, sizes, one meaning each |
+//! | [`vecmat`] | the functions and operators of `Vec` and `Mat` |
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
@@ -75,11 +76,23 @@ macro_rules! getter {
     }};
 }
 
-/// Register an operator or indexer closure through [`errors::guard_operator`]: a panic
-/// becomes an internal error naming `op`; the messages name their operands themselves.
+/// Register an operator (`op!(engine, "+", |a: A, b: B| body)`) or an indexer
+/// (`op!(engine, get, |a: A, i: INT| body)`, `op!(engine, set, |a: A, i: INT, x: X| body)`)
+/// whose body returns `RhaiResult`, through [`errors::guard_operator`]: a panic becomes an
+/// internal error; the messages name their operands themselves ("Vec + Vec: ...").
 macro_rules! op {
-    ($engine:expr, $op:literal, |$($a:ident : $t:ty),*| -> $ret:ty $body:block) => {{
-        $engine.register_fn($op, |$($a: $t),*| -> $crate::script::errors::RhaiResult<$ret> {
+    ($engine:expr, get, |$a:ident : $t:ty, $i:ident : $it:ty| $body:expr) => {{
+        $engine.register_indexer_get(move |$a: $t, $i: $it| {
+            $crate::script::errors::guard_operator("[]", || $body)
+        });
+    }};
+    ($engine:expr, set, |$a:ident : $t:ty, $i:ident : $it:ty, $x:ident : $xt:ty| $body:expr) => {{
+        $engine.register_indexer_set(move |$a: $t, $i: $it, $x: $xt| {
+            $crate::script::errors::guard_operator("[]=", || $body)
+        });
+    }};
+    ($engine:expr, $op:literal, |$($a:ident : $t:ty),*| $body:expr) => {{
+        $engine.register_fn($op, move |$($a: $t),*| {
             $crate::script::errors::guard_operator($op, || $body)
         });
     }};
@@ -90,14 +103,15 @@ pub fn doc_comments(doc: &str) -> Vec<String> {
     doc.lines().map(|l| format!("/// {l}")).collect()
 }
 
-pub mod args;
 pub mod checks;
+pub mod convert;
 pub mod cr3bp;
 pub mod elements;
 pub mod engine;
 pub mod errors;
 pub mod kepler;
 pub mod modes;
+pub mod options;
 pub mod periodic;
 pub mod perturb;
 pub mod plan;

@@ -2,15 +2,15 @@
 //! `ModalConstants` (c, 0-based: `c[0]` is c1). Constructors live with their chiefs
 //! (`chief.modes()`, `orbit.modes()`); everything here works for every kind of modes.
 
-use super::args::{number, vector, Options};
 use super::checks::fmt_num;
+use super::convert::{constant_index, floats, mode_number, number, vector, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
-use super::vecmat::{Matrix, Vector};
+use super::options::{Options, POINTS};
+use super::session::Session;
 use crate::astro::modes::sweep::{sample_times, sweep};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::Vec6;
-use nalgebra::DMatrix;
-use rhai::{Array, Dynamic, Engine, INT};
+use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
 
@@ -97,14 +97,6 @@ impl fmt::Display for ModalConstants {
     }
 }
 
-fn mat6(m: &crate::astro::Mat6) -> Matrix {
-    Matrix(DMatrix::from_fn(6, 6, |i, j| m[(i, j)]))
-}
-
-fn vec6(x: &Vec6) -> Vector {
-    Vector::from_slice(x.as_slice())
-}
-
 /// A 6-vector of constants or a state from a `ModalConstants`, `Vec` or array.
 pub fn six(value: &Dynamic, what: &str) -> RhaiResult<Vec6> {
     if let Some(c) = value.clone().try_cast::<ModalConstants>() {
@@ -117,44 +109,45 @@ pub fn six(value: &Dynamic, what: &str) -> RhaiResult<Vec6> {
     Ok(Vec6::from_iterator(v.iter().copied()))
 }
 
-fn index(i: INT) -> RhaiResult<usize> {
-    if (0..6).contains(&i) {
-        Ok(i as usize)
-    } else {
-        Err(runtime_error(format!("modal constant index {i} out of range: c[0] is c1, c[5] is c6")))
-    }
-}
-
-fn floats(xs: impl Iterator<Item = f64>) -> Dynamic {
-    Dynamic::from(xs.map(Dynamic::from_float).collect::<Array>())
-}
-
 /// A map of columns t, x, y, z, xdot, ydot, zdot from sampled states.
-fn columns(times: &[f64], states: &[Vec6]) -> rhai::Map {
-    let mut m = rhai::Map::new();
-    m.insert("t".into(), floats(times.iter().copied()));
+fn columns(times: &[f64], states: &[Vec6]) -> Map {
+    let mut m = Map::new();
+    m.insert("t".into(), floats(times.iter().copied()).into());
     for (k, name) in ["x", "y", "z", "xdot", "ydot", "zdot"].iter().enumerate() {
-        m.insert((*name).into(), floats(states.iter().map(|s| s[k])));
+        m.insert((*name).into(), floats(states.iter().map(|s| s[k])).into());
     }
     m
 }
 
-fn orbit_options(map: &rhai::Map, what: &str, extra: &[&str]) -> RhaiResult<(f64, usize)> {
-    let mut known = vec!["orbits", "points"];
-    known.extend_from_slice(extra);
-    let o = Options::new(map, what, &known)?;
-    let orbits = o.number_or("orbits", 1.0)?;
-    let points = o.number_or("points", 400.0)?;
-    if !((2.0..=1e6).contains(&points) && points.fract() == 0.0) {
-        return Err(runtime_error(format!(
-            "{what}: points = {points} must be an integer in 2..=1000000"
-        )));
-    }
-    Ok((orbits, points as usize))
+/// Option keys of the sampled trajectories.
+const SPAN_KEYS: [&str; 2] = ["orbits", "points"];
+
+/// `orbits` (1) and `points` (400) of a sampled trajectory.
+fn span(o: &Options) -> RhaiResult<(f64, usize)> {
+    Ok((o.number_or("orbits", 1.0)?, o.count("points", 400, POINTS)?))
 }
 
+/// x(t) = Psi(t) c on `points` samples over `orbits` periods, as columns.
+fn sampled(m: &Modes, c: &Vec6, options: &Map) -> RhaiResult<Map> {
+    let (orbits, points) = span(&Options::new(options, &SPAN_KEYS)?)?;
+    let times = sample_times(m.inner.as_ref(), orbits, points).script()?;
+    let states = times.iter().map(|t| m.inner.state(c, *t)).collect::<Result<Vec<_>, _>>();
+    Ok(columns(&times, &states.script()?))
+}
+
+const TRAJECTORY_DOC: &str = "x(t) = Psi(t) c sampled over `orbits` periods from the epoch \
+    (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot, ready for `plot`.";
+
+const MODE_TRAJECTORY_DOC: &str = "Mode k (1..6) sampled over `orbits` periods \
+    (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot.";
+
+const SWEEP_DOC: &str = "B&S Fig. 7-9 design sweep: vary constant `index` (0-based, 0 is c1) over \
+    `values`; `rescale: true` keeps norm(c) (Fig. 8-9); `orbits` (1), `points` (400).
+Returns one map per value: value, c, t, x, y, z, xdot, ydot, zdot, start (x at t0, the dot), \
+    mid (x at t0 + T/2, the cross).";
+
 /// Register `Modes` and `ModalConstants`.
-pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
+pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     engine.register_type_with_name::<Modes>("Modes");
     engine.register_type_with_name::<ModalConstants>("ModalConstants");
 
@@ -163,9 +156,7 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         "psi",
         ["modes: Modes", "t: float", "Mat"],
         "Psi(t): the 6x6 matrix whose column k-1 is mode k at time t.",
-        |m: &mut Modes, t: Dynamic| {
-            m.inner.psi(number(&t, "psi: t")?).script().map(|p| mat6(&p))
-        }
+        |m: &mut Modes, t: Dynamic| Ok(Matrix::from(&m.inner.psi(number(&t, "t")?).script()?))
     );
     reg!(
         engine,
@@ -173,7 +164,7 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         ["modes: Modes", "x: Vec", "ModalConstants"],
         "Modal constants of the relative state x at the epoch.",
         |m: &mut Modes, x: Dynamic| {
-            let x = six(&x, "constants: x")?;
+            let x = six(&x, "x")?;
             m.inner.constants(&x, m.inner.epoch()).script().map(|c| m.wrap(c))
         }
     );
@@ -183,8 +174,8 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         ["modes: Modes", "x: Vec", "t: float", "ModalConstants"],
         "Modal constants of the relative state x at time t: Psi(t) c = x.",
         |m: &mut Modes, x: Dynamic, t: Dynamic| {
-            let x = six(&x, "constants: x")?;
-            m.inner.constants(&x, number(&t, "constants: t")?).script().map(|c| m.wrap(c))
+            let x = six(&x, "x")?;
+            m.inner.constants(&x, number(&t, "t")?).script().map(|c| m.wrap(c))
         }
     );
     reg!(
@@ -193,8 +184,8 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         ["modes: Modes", "c: ModalConstants|Vec", "t: float", "Vec"],
         "The relative state x(t) = Psi(t) c.",
         |m: &mut Modes, c: Dynamic, t: Dynamic| {
-            let c = six(&c, "state: c")?;
-            m.inner.state(&c, number(&t, "state: t")?).script().map(|x| vec6(&x))
+            let c = six(&c, "c")?;
+            Ok(Vector::from(&m.inner.state(&c, number(&t, "t")?).script()?))
         }
     );
     reg!(
@@ -203,61 +194,59 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         ["modes: Modes", "k: int", "t: float", "Vec"],
         "Mode k (1..6, numbered as in the papers) at time t.",
         |m: &mut Modes, k: INT, t: Dynamic| {
-            if !(1..=6).contains(&k) {
-                return Err(runtime_error(format!(
-                    "mode: k = {k} must be 1..6 (modes are numbered as in the papers)"
-                )));
-            }
-            let p = m.inner.psi(number(&t, "mode: t")?).script()?;
-            Ok(vec6(&p.column(k as usize - 1).into_owned()))
+            let k = mode_number(k as f64, "k")?;
+            let p = m.inner.psi(number(&t, "t")?).script()?;
+            Ok(Vector::from(&p.column(k - 1).into_owned()))
         }
     );
-    reg!(engine, "trajectory", ["modes: Modes", "c: ModalConstants|Vec", "options: map", "map"],
-        "x(t) = Psi(t) c sampled over `orbits` periods from the epoch (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot, ready for `plot`.",
-        |m: &mut Modes, c: Dynamic, options: rhai::Map| {
-            let c = six(&c, "trajectory: c")?;
-            let (orbits, points) = orbit_options(&options, "trajectory", &[])?;
-            let times = sample_times(m.inner.as_ref(), orbits, points).script()?;
-            let states = times.iter().map(|t| m.inner.state(&c, *t)).collect::<crate::astro::Result<Vec<_>>>().script()?;
-            Ok(columns(&times, &states))
-        });
-    reg!(engine, "mode_trajectory", ["modes: Modes", "k: int", "options: map", "map"],
-        "Mode k (1..6) sampled over `orbits` periods (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot.",
-        |m: &mut Modes, k: INT, options: rhai::Map| {
-            if !(1..=6).contains(&k) {
-                return Err(runtime_error(format!("mode_trajectory: k = {k} must be 1..6 (modes are numbered as in the papers)")));
-            }
+    reg!(
+        engine,
+        "trajectory",
+        ["modes: Modes", "c: ModalConstants|Vec", "options: map", "map"],
+        TRAJECTORY_DOC,
+        |m: &mut Modes, c: Dynamic, options: Map| sampled(m, &six(&c, "c")?, &options)
+    );
+    reg!(
+        engine,
+        "mode_trajectory",
+        ["modes: Modes", "k: int", "options: map", "map"],
+        MODE_TRAJECTORY_DOC,
+        |m: &mut Modes, k: INT, options: Map| {
             let mut c = Vec6::zeros();
-            c[k as usize - 1] = 1.0;
-            let (orbits, points) = orbit_options(&options, "mode_trajectory", &[])?;
-            let times = sample_times(m.inner.as_ref(), orbits, points).script()?;
-            let states = times.iter().map(|t| m.inner.state(&c, *t)).collect::<crate::astro::Result<Vec<_>>>().script()?;
-            Ok(columns(&times, &states))
-        });
-    reg!(engine, "sweep", ["modes: Modes", "c: ModalConstants|Vec", "options: map", "array"],
-        "B&S Fig. 7-9 design sweep: vary constant `index` (0-based, 0 is c1) over `values`; `rescale: true` keeps norm(c) (Fig. 8-9); `orbits` (1), `points` (400). Returns one map per value: value, c, t, x, y, z, xdot, ydot, zdot, start (x at t0, the dot), mid (x at t0 + T/2, the cross).",
-        |m: &mut Modes, c: Dynamic, options: rhai::Map| {
-            let c = six(&c, "sweep: c")?;
-            let (orbits, points) = orbit_options(&options, "sweep", &["index", "values", "rescale"])?;
-            let o = Options::new(&options, "sweep", &["orbits", "points", "index", "values", "rescale"])?;
-            let index = o.number("index")?;
-            if !(0.0..=5.0).contains(&index) || index.fract() != 0.0 {
-                return Err(runtime_error(format!("sweep: index = {index} must be 0..5 (0 is c1, as c[0])")));
-            }
-            let values = match o.get("values") {
-                Some(v) => vector(v, "sweep: values")?.iter().copied().collect::<Vec<f64>>(),
-                None => return Err(runtime_error("sweep: missing option `values` (e.g. values: linspace(-10, 10, 9))")),
-            };
-            let sw = sweep(m.inner.as_ref(), &c, index as usize, &values, o.bool_or("rescale", false)?, orbits, points).script()?;
-            Ok(sw.curves.iter().map(|cv| {
-                let mut map = columns(&sw.times, &cv.states);
-                map.insert("value".into(), Dynamic::from_float(cv.value));
-                map.insert("c".into(), Dynamic::from(m.wrap(cv.c)));
-                map.insert("start".into(), Dynamic::from(vec6(&cv.start)));
-                map.insert("mid".into(), Dynamic::from(vec6(&cv.mid)));
-                Dynamic::from(map)
-            }).collect::<Array>())
-        });
+            c[mode_number(k as f64, "k")? - 1] = 1.0;
+            sampled(m, &c, &options)
+        }
+    );
+    reg!(
+        engine,
+        "sweep",
+        ["modes: Modes", "c: ModalConstants|Vec", "options: map", "array"],
+        SWEEP_DOC,
+        |m: &mut Modes, c: Dynamic, options: Map| {
+            let c = six(&c, "c")?;
+            let o = Options::new(&options, &["orbits", "points", "index", "values", "rescale"])?;
+            let (orbits, points) = span(&o)?;
+            let index = o.count_opt("index", 0..=5)?;
+            let index = index.ok_or_else(|| runtime_error("missing option `index` (0 is c1)"))?;
+            let values = o.require("values", "(e.g. values: linspace(-10, 10, 9))")?;
+            let values: Vec<f64> = vector(values, "option `values`")?.iter().copied().collect();
+            let rescale = o.bool_or("rescale", false)?;
+            let fs = m.inner.as_ref();
+            let sw = sweep(fs, &c, index, &values, rescale, orbits, points).script()?;
+            Ok(sw
+                .curves
+                .iter()
+                .map(|cv| {
+                    let mut map = columns(&sw.times, &cv.states);
+                    map.insert("value".into(), Dynamic::from_float(cv.value));
+                    map.insert("c".into(), Dynamic::from(m.wrap(cv.c)));
+                    map.insert("start".into(), Dynamic::from(Vector::from(&cv.start)));
+                    map.insert("mid".into(), Dynamic::from(Vector::from(&cv.mid)));
+                    Dynamic::from(map)
+                })
+                .collect::<Array>())
+        }
+    );
     getter!(
         engine,
         "Modes",
@@ -311,22 +300,17 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
             Ok(m.inner.frequencies().into_iter().map(Dynamic::from_float).collect::<Array>())
         }
     );
-    reg!(engine, "to_string", ["modes: Modes", "string"], "Readable summary.", |m: &mut Modes| {
-        Ok(m.to_string())
-    });
-    reg!(engine, "to_debug", ["modes: Modes", "string"], "Readable summary.", |m: &mut Modes| {
+    reg!(engine, to_string, ["modes: Modes", "string"], "Readable summary.", |m: &mut Modes| {
         Ok(m.to_string())
     });
 
-    engine.register_indexer_get(|c: &mut ModalConstants, i: INT| -> RhaiResult<f64> {
-        Ok(c.c[index(i)?])
-    });
-    engine.register_indexer_set(|c: &mut ModalConstants, i: INT, x: f64| -> RhaiResult<()> {
-        c.c[index(i)?] = x;
+    op!(engine, get, |c: &mut ModalConstants, i: INT| Ok(c.c[constant_index(i)?]));
+    op!(engine, set, |c: &mut ModalConstants, i: INT, x: f64| {
+        c.c[constant_index(i)?] = x;
         Ok(())
     });
-    engine.register_indexer_set(|c: &mut ModalConstants, i: INT, x: INT| -> RhaiResult<()> {
-        c.c[index(i)?] = x as f64;
+    op!(engine, set, |c: &mut ModalConstants, i: INT, x: INT| {
+        c.c[constant_index(i)?] = x as f64;
         Ok(())
     });
     reg!(
@@ -334,60 +318,49 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         "to_vec",
         ["c: ModalConstants", "Vec"],
         "The constants as a Vec.",
-        |c: &mut ModalConstants| { Ok(vec6(&c.c)) }
+        |c: &mut ModalConstants| Ok(Vector::from(&c.c))
     );
     reg!(
         engine,
         "to_array",
         ["c: ModalConstants", "array"],
         "The constants as an array.",
-        |c: &mut ModalConstants| {
-            Ok(c.c.iter().map(|x| Dynamic::from_float(*x)).collect::<Array>())
-        }
+        |c: &mut ModalConstants| Ok(floats(c.c.iter().copied()))
     );
     reg!(
         engine,
         "norm",
         ["c: ModalConstants", "float"],
         "Euclidean norm of c.",
-        |c: &mut ModalConstants| { Ok(c.c.norm()) }
+        |c: &mut ModalConstants| Ok(c.c.norm())
     );
     reg!(engine, "len", ["c: ModalConstants", "int"], "Always 6.", |_c: &mut ModalConstants| {
         Ok(6 as INT)
     });
     reg!(
         engine,
-        "to_string",
+        to_string,
         ["c: ModalConstants", "string"],
         "Readable text.",
-        |c: &mut ModalConstants| { Ok(c.to_string()) }
+        |c: &mut ModalConstants| Ok(c.to_string())
     );
-    reg!(
-        engine,
-        "to_debug",
-        ["c: ModalConstants", "string"],
-        "Readable text.",
-        |c: &mut ModalConstants| { Ok(c.to_string()) }
-    );
-    engine.register_fn("+", |a: &mut ModalConstants, b: Dynamic| -> RhaiResult<ModalConstants> {
+    let scaled = |a: &ModalConstants, s: f64| ModalConstants { c: a.c * s, ..a.clone() };
+    op!(engine, "+", |a: &mut ModalConstants, b: Dynamic| {
         Ok(ModalConstants { c: a.c + six(&b, "ModalConstants + x")?, ..a.clone() })
     });
-    engine.register_fn("-", |a: &mut ModalConstants, b: Dynamic| -> RhaiResult<ModalConstants> {
+    op!(engine, "-", |a: &mut ModalConstants, b: Dynamic| {
         Ok(ModalConstants { c: a.c - six(&b, "ModalConstants - x")?, ..a.clone() })
     });
-    engine.register_fn("*", |a: &mut ModalConstants, s: f64| ModalConstants {
-        c: a.c * s,
-        ..a.clone()
-    });
-    engine.register_fn("*", |a: &mut ModalConstants, s: INT| ModalConstants {
-        c: a.c * s as f64,
-        ..a.clone()
-    });
-    engine.register_fn("*", |s: f64, a: ModalConstants| ModalConstants { c: a.c * s, ..a });
-    engine.register_fn("*", |s: INT, a: ModalConstants| ModalConstants { c: a.c * s as f64, ..a });
-    engine.register_fn("/", |a: &mut ModalConstants, s: f64| ModalConstants {
+    op!(engine, "*", |a: &mut ModalConstants, s: f64| Ok(scaled(a, s)));
+    op!(engine, "*", |a: &mut ModalConstants, s: INT| Ok(scaled(a, s as f64)));
+    op!(engine, "*", |s: f64, a: ModalConstants| Ok(scaled(&a, s)));
+    op!(engine, "*", |s: INT, a: ModalConstants| Ok(scaled(&a, s as f64)));
+    op!(engine, "/", |a: &mut ModalConstants, s: f64| Ok(ModalConstants {
         c: a.c / s,
         ..a.clone()
+    }));
+    op!(engine, "/", |a: &mut ModalConstants, s: INT| {
+        Ok(ModalConstants { c: a.c / s as f64, ..a.clone() })
     });
-    engine.register_fn("-", |a: &mut ModalConstants| ModalConstants { c: -a.c, ..a.clone() });
+    op!(engine, "-", |a: &mut ModalConstants| Ok(ModalConstants { c: -a.c, ..a.clone() }));
 }

@@ -5,11 +5,11 @@
 //! Families are built once per system and kept for the session (a few hundred members in
 //! well under a second); a progress bar shows on a terminal when a build takes over 1 s.
 
-use super::args::{number, Options};
+use super::convert::{number, state, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
+use super::options::{count, Options, POINTS};
 use super::session::Session;
-use super::vecmat::{Matrix, Vector};
 use crate::astro::constants::DAY;
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::modes::floquet::{FloquetModes, FloquetOptions};
@@ -17,8 +17,6 @@ use crate::astro::modes::Normalized;
 use crate::astro::periodic::corrector::CorrectorOptions;
 use crate::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
 use crate::astro::periodic::{OrbitKind, PeriodicOrbit};
-use crate::astro::Vec6;
-use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::io::IsTerminal;
 use std::rc::Rc;
@@ -72,19 +70,11 @@ fn build_family(model: &Cr3bpModel, kind: OrbitKind, l: usize) -> RhaiResult<Rc<
         OrbitKind::Halo => Family::halo(*model, l, Branch::North, &opts, &mut progress),
         OrbitKind::Lyapunov => Family::lyapunov(*model, l, &opts, &mut progress),
         OrbitKind::Dro => Family::dro(*model, &opts, &mut progress),
-        OrbitKind::Custom => return Err(runtime_error("family: no family of custom orbits")),
+        OrbitKind::Custom => return Err(runtime_error("no family of custom orbits")),
     }
     .script()?;
     bar.finish_and_clear();
     Ok(Rc::new(f))
-}
-
-fn vec6(x: &Vec6) -> Vector {
-    Vector::from_slice(x.as_slice())
-}
-
-fn mat6(m: &crate::astro::Mat6) -> Matrix {
-    Matrix(DMatrix::from_fn(6, 6, |i, j| m[(i, j)]))
 }
 
 fn parse_kind(kind: &str) -> RhaiResult<OrbitKind> {
@@ -92,9 +82,9 @@ fn parse_kind(kind: &str) -> RhaiResult<OrbitKind> {
         "halo" | "nrho" => Ok(OrbitKind::Halo),
         "lyapunov" => Ok(OrbitKind::Lyapunov),
         "dro" => Ok(OrbitKind::Dro),
-        other => Err(runtime_error(format!(
-            "family: unknown kind \"{other}\" (known: halo, lyapunov, dro)"
-        ))),
+        other => {
+            Err(runtime_error(format!("unknown kind \"{other}\" (known: halo, lyapunov, dro)")))
+        }
     }
 }
 
@@ -154,11 +144,8 @@ fn selector(o: &Options, model: &Cr3bpModel) -> RhaiResult<Selector> {
         found.push(Selector::Amplitude(a));
     }
     if let Some(w) = o.number_opt("frequency")? {
-        let k = o.number_or("frequency_index", 1.0)?;
-        if k < 1.0 || k.fract() != 0.0 {
-            return Err(runtime_error(format!("option `frequency_index` = {k} must be 1, 2, ...")));
-        }
-        found.push(Selector::Frequency { value: w, index: k as usize - 1 });
+        let k = o.count("frequency_index", 1, 1..=2)?;
+        found.push(Selector::Frequency { value: w, index: k - 1 });
     }
     match found.len() {
         1 => Ok(found[0]),
@@ -169,14 +156,8 @@ fn selector(o: &Options, model: &Cr3bpModel) -> RhaiResult<Selector> {
     }
 }
 
-fn member(
-    session: &Session,
-    model: &Cr3bpModel,
-    kind: OrbitKind,
-    opts: &Map,
-    context: &str,
-) -> RhaiResult<Orbit> {
-    let o = Options::new(opts, context, &MEMBER_KEYS)?;
+fn member(session: &Session, model: &Cr3bpModel, kind: OrbitKind, opts: &Map) -> RhaiResult<Orbit> {
+    let o = Options::new(opts, &MEMBER_KEYS)?;
     let (l, branch) = l_branch(&o, kind)?;
     let sel = selector(&o, model)?;
     let near = match (o.number_opt("near")?, o.number_opt("near_tu")?) {
@@ -213,7 +194,7 @@ fn describe_orbit(o: &PeriodicOrbit) -> String {
 }
 
 fn modes_of(o: &PeriodicOrbit, opts: &Map) -> RhaiResult<Modes> {
-    let op = Options::new(opts, "modes", &["v1_sign", "normalized"])?;
+    let op = Options::new(opts, &["v1_sign", "normalized"])?;
     let sign = op.number_or("v1_sign", 1.0)?;
     let fo = FloquetOptions { v1_sign: sign, ..FloquetOptions::default() };
     let fm = FloquetModes::new(o, &fo).script()?;
@@ -242,26 +223,26 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
 
     reg!(engine, "halo", ["system: Cr3bp", "options: map", "Orbit"],
         "Halo orbit (L1/L2, north/south, through the NRHO range): #{ l: 2, branch: \"north\", period: days(9.504) } or period_tu, jacobi, amplitude (km, max |z|), amplitude_lu, frequency (rad/TU, with frequency_index 1..); near: a period (s) to choose among several matches.",
-        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Halo, &opts, "halo") });
+        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Halo, &opts) });
     reg!(engine, "dro", ["system: Cr3bp", "options: map", "Orbit"],
         "Distant retrograde orbit about P2: #{ period: days(4.8) } (or period_tu, jacobi, amplitude (km, max |y|), frequency). Epoch on the x-axis between L1 and P2, ydot > 0.",
-        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Dro, &opts, "dro") });
+        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Dro, &opts) });
     reg!(engine, "lyapunov", ["system: Cr3bp", "options: map", "Orbit"],
         "Planar Lyapunov orbit: #{ l: 1, period: days(12.0) } (or period_tu, jacobi, amplitude (km, max |y|), frequency).",
-        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Lyapunov, &opts, "lyapunov") });
+        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Lyapunov, &opts) });
     reg!(engine, "family", ["system: Cr3bp", "kind: string", "options: map", "Family"],
         "A family by continuation: family(\"halo\", #{ l: 2, branch: \"north\" }), family(\"lyapunov\", #{ l: 1 }), family(\"dro\", #{}).",
         session, |s: &mut System, kind: &str, opts: Map| {
             let k = parse_kind(kind)?;
-            let o = Options::new(&opts, "family", &["l", "branch"])?;
+            let o = Options::new(&opts, &["l", "branch"])?;
             let (l, branch) = l_branch(&o, k)?;
             Ok(FamilyRef(family(&session, s, k, l, branch)?))
         });
     reg!(engine, "correct", ["system: Cr3bp", "state: Vec", "period_tu: float", "Orbit"],
         "Correct a guess on the xz-plane (y = xdot = zdot = 0) with its period in TU held fixed; the guess's crossing stays the epoch.",
         |s: &mut System, x: Dynamic, t: Dynamic| {
-            let x0 = super::args::fixed::<6>(&x, "correct: state")?;
-            let t = number(&t, "correct: period_tu")?;
+            let x0 = state(&x, "state")?;
+            let t = number(&t, "period_tu")?;
             PeriodicOrbit::correct_guess(*s, &x0, t, &CorrectorOptions::default())
                 .script()
                 .map(|o| Orbit(Rc::new(o)))
@@ -280,7 +261,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "state0",
         "Vec",
         "State at the epoch (rotating frame, LU, LU/TU).",
-        |o: &mut Orbit| { Ok(vec6(&o.0.state0)) }
+        |o: &mut Orbit| { Ok(Vector::from(&o.0.state0)) }
     );
     getter!(engine, "Orbit", "jacobi", "float", "Jacobi constant.", |o: &mut Orbit| {
         Ok(o.0.jacobi())
@@ -339,7 +320,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "monodromy",
         ["orbit: Orbit", "Mat"],
         "Monodromy matrix Phi(T, 0).",
-        |o: &mut Orbit| { Ok(mat6(&o.0.monodromy)) }
+        |o: &mut Orbit| { Ok(Matrix::from(&o.0.monodromy)) }
     );
     reg!(engine, "modes", ["orbit: Orbit", "Modes"],
         "Floquet modes (B&S Eq. 35-46): trivial, drift, center..., stable, unstable; v1 = +f(x0)/|f(x0)|.",
@@ -352,22 +333,13 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "trajectory",
         ["orbit: Orbit", "points: int", "array"],
         "States at `points` evenly spaced times over one period from the epoch.",
-        |o: &mut Orbit, points: INT| {
-            if points < 2 {
-                return Err(runtime_error(format!("trajectory: points = {points} must be >= 2")));
-            }
-            Ok(o.0
-                .trajectory(points as usize)
-                .script()?
-                .iter()
-                .map(|(_, x)| Dynamic::from(vec6(x)))
-                .collect::<Array>())
+        |o: &mut Orbit, points: Dynamic| {
+            let points = count(&points, "points", POINTS)?;
+            let states = o.0.trajectory(points).script()?;
+            Ok(states.iter().map(|(_, x)| Dynamic::from(Vector::from(x))).collect::<Array>())
         }
     );
-    reg!(engine, "to_string", ["orbit: Orbit", "string"], "Readable summary.", |o: &mut Orbit| {
-        Ok(describe_orbit(&o.0))
-    });
-    reg!(engine, "to_debug", ["orbit: Orbit", "string"], "Readable summary.", |o: &mut Orbit| {
+    reg!(engine, to_string, ["orbit: Orbit", "string"], "Readable summary.", |o: &mut Orbit| {
         Ok(describe_orbit(&o.0))
     });
 
@@ -399,11 +371,11 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     column!("frequencies", "Center frequencies (rad/TU, decreasing) of each member.", |m, _f| {
         m.frequencies.iter().map(|w| Dynamic::from_float(*w)).collect::<Array>()
     });
-    column!("states", "Epoch state of each member.", |m, _f| vec6(&m.state0));
+    column!("states", "Epoch state of each member.", |m, _f| Vector::from(&m.state0));
     reg!(engine, "member", ["family: Family", "options: map", "Orbit"],
         "Pick a member: #{ period | period_tu | jacobi | amplitude | amplitude_lu | frequency (+ frequency_index), near }.",
         |f: &mut FamilyRef, opts: Map| {
-            let o = Options::new(&opts, "member", &MEMBER_KEYS[2..])?;
+            let o = Options::new(&opts, &MEMBER_KEYS[2..])?;
             let sel = selector(&o, &f.0.model)?;
             let near = match (o.number_opt("near")?, o.number_opt("near_tu")?) {
                 (Some(s), _) => Some(f.0.model.s_to_tu(s)),
@@ -432,14 +404,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     );
     reg!(
         engine,
-        "to_string",
-        ["family: Family", "string"],
-        "Readable summary.",
-        |f: &mut FamilyRef| { Ok(describe_family(&f.0)) }
-    );
-    reg!(
-        engine,
-        "to_debug",
+        to_string,
         ["family: Family", "string"],
         "Readable summary.",
         |f: &mut FamilyRef| { Ok(describe_family(&f.0)) }
@@ -505,30 +470,14 @@ fn describe_family(f: &Family) -> String {
 
 const ORBIT_PLOT_KEYS: &[&str] = &["plane", "points", "title", "moon", "lpoints", "size", "epoch"];
 
-fn plot_size(o: &Options) -> RhaiResult<Option<(u32, u32)>> {
-    match o.get("size") {
-        None => Ok(None),
-        Some(v) => {
-            let xs = super::args::vector(v, "size")?;
-            if xs.len() != 2 || xs.iter().any(|x| !(*x >= 100.0 && *x <= 10000.0)) {
-                return Err(runtime_error("size must be [width, height] in pixels (100..10000)"));
-            }
-            Ok(Some((xs[0] as u32, xs[1] as u32)))
-        }
-    }
-}
-
 fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> RhaiResult<String> {
     use crate::plot::{Color, Figure2d, Figure3d, MarkerShape, Markers, Series};
-    let op = Options::new(map, "plot_orbit", ORBIT_PLOT_KEYS)?;
-    let points = op.number_or("points", 600.0)?;
-    if !(2.0..=1e5).contains(&points) {
-        return Err(runtime_error(format!("plot_orbit: points = {points} must be in 2..=100000")));
-    }
+    let op = Options::new(map, ORBIT_PLOT_KEYS)?;
+    let points = op.count("points", 600, POINTS)?;
     let plane = op.string_or("plane", "3d")?;
     let default_title = format!("{}, T = {:.4} d", orbit_kind_label(o), o.period_days());
     let title = op.string_or("title", &default_title)?;
-    let states = o.trajectory(points as usize).script()?;
+    let states = o.trajectory(points).script()?;
     let p2 = o.model.dynamics.primary2();
     let lps: Vec<[f64; 3]> = [1usize, 2]
         .iter()
@@ -565,7 +514,7 @@ fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> Rh
                     .color(Color::cycle(1)),
             );
         }
-        if let Some((w, h)) = plot_size(&op)? {
+        if let Some((w, h)) = op.size()? {
             fig = fig.size(w, h);
         }
         session.write_svg(file, &fig)
@@ -574,7 +523,7 @@ fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> Rh
             "xy" => (0, 1),
             "xz" => (0, 2),
             "yz" => (1, 2),
-            p => return Err(runtime_error(format!("plot_orbit: plane \"{p}\": 3d, xy, xz or yz"))),
+            p => return Err(runtime_error(format!("plane \"{p}\": 3d, xy, xz or yz"))),
         };
         let names = ["x [LU]", "y [LU]", "z [LU]"];
         let pt = |v: [f64; 3]| [v[i], v[j]];
@@ -606,7 +555,7 @@ fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> Rh
                     .color(Color::cycle(1)),
             );
         }
-        if let Some((w, h)) = plot_size(&op)? {
+        if let Some((w, h)) = op.size()? {
             fig = fig.size(w, h);
         }
         session.write_svg(file, &fig)
@@ -616,7 +565,7 @@ fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> Rh
 
 fn plot_family(session: &Session, f: &Family, file: &str, map: &Map) -> RhaiResult<String> {
     use crate::plot::{Color, Figure2d, Grid, LineStyle, MarkerShape, Markers, Series};
-    let op = Options::new(map, "plot_family", &["title", "size", "mark"])?;
+    let op = Options::new(map, &["title", "size", "mark"])?;
     let days = f.model.tu() / DAY;
     let default_title =
         format!("{} {} family ({} members)", f.kind.name(), f.label(), f.members.len());
@@ -633,7 +582,7 @@ fn plot_family(session: &Session, f: &Family, file: &str, map: &Map) -> RhaiResu
         Some(v) => Some(
             v.clone()
                 .try_cast::<Orbit>()
-                .ok_or_else(|| runtime_error("plot_family: option `mark` must be an Orbit"))?,
+                .ok_or_else(|| runtime_error("option `mark` must be an Orbit"))?,
         ),
         None => None,
     };
@@ -694,7 +643,7 @@ fn plot_family(session: &Session, f: &Family, file: &str, map: &Map) -> RhaiResu
         right = right.vline(crate::plot::VLine::new(o.period_days()));
     }
     let mut grid = Grid::new(title, 1, 2).panel(left).panel(right);
-    if let Some((w, h)) = plot_size(&op)? {
+    if let Some((w, h)) = op.size()? {
         grid = grid.size(w, h);
     }
     session.write_svg(file, &grid)

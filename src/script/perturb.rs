@@ -8,11 +8,12 @@
 //! (`modes: "spherical"` or `"cartesian"`, normalised by Eq. 26 unless `normalize: false`), so
 //! modes and chief cannot disagree. The constants are those of `chief.modes(kind)`.
 
-use super::args::{vector, Options};
 use super::checks::fmt_num;
+use super::convert::{constant_index, floats, vector, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::kepler::KeplerChief;
 use super::modes::{six, ModalConstants};
+use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::dynamics::j2::J2Gravity;
 use crate::astro::dynamics::twobody::TwoBody;
@@ -70,7 +71,7 @@ fn factory(
         "cartesian" => false,
         other => {
             return Err(runtime_error(format!(
-                "osculating: modes \"{other}\" not available (known: spherical, cartesian; the CW modes solve only the circular plant, which a J2 chief leaves at once)"
+                "modes \"{other}\" not available (known: spherical, cartesian; the CW modes solve only the circular plant, which a J2 chief leaves at once)"
             )))
         }
     };
@@ -86,39 +87,31 @@ fn factory(
 
 /// `chief.osculating(x0, options)`.
 fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<History> {
-    let x0 = six(x0, "osculating: x0")?;
-    let o = Options::new(map, "osculating", OSCULATING_KEYS)?;
+    let x0 = six(x0, "x0")?;
+    let o = Options::new(map, OSCULATING_KEYS)?;
     let name = o.string_or("model", "linear")?;
     let model = Model::parse(&name).ok_or_else(|| {
         let known: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
-        runtime_error(format!("osculating: unknown model \"{name}\" (known: {})", known.join(", ")))
+        runtime_error(format!("unknown model \"{name}\" (known: {})", known.join(", ")))
     })?;
     let j2 = o.bool_or("j2", chief.j2)?;
     let orbits = o.number_or("orbits", 1.0)?;
     if !(orbits > 0.0 && orbits <= 1000.0) {
-        return Err(runtime_error(format!("osculating: orbits = {orbits} must be in (0, 1000]")));
+        return Err(runtime_error(format!("orbits = {orbits} must be in (0, 1000]")));
     }
-    let points = o.number_or("points", 400.0)?;
-    if !((2.0..=1e6).contains(&points) && points.fract() == 0.0) {
-        return Err(runtime_error(format!(
-            "osculating: points = {points} must be an integer in 2..=1000000"
-        )));
-    }
+    let points = o.count("points", 400, POINTS)?;
     let tol = o.number_or("tol", if model == Model::Truth { 1e-13 } else { 1e-12 })?;
     if !(tol > 0.0 && tol < 1e-3) {
-        return Err(runtime_error(format!("osculating: tol = {tol} must be in (0, 1e-3)")));
+        return Err(runtime_error(format!("tol = {tol} must be in (0, 1e-3)")));
     }
     let mu = chief.body.mu;
     let period = chief.elements.period(mu);
     let t_end = orbits * period;
-    let mut reinit: Vec<f64> = match o.get("reinit") {
-        Some(v) => vector(v, "osculating: option `reinit`")?.iter().copied().collect(),
-        None => Vec::new(),
-    };
+    let mut reinit = o.numbers_opt("reinit")?.unwrap_or_default();
     if let Some(every) = o.number_opt("reinit_every")? {
         if every <= 0.0 {
             return Err(runtime_error(format!(
-                "osculating: reinit_every = {every} must be a positive number of orbits"
+                "reinit_every = {every} must be a positive number of orbits"
             )));
         }
         let mut k = 1.0;
@@ -128,13 +121,8 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Histor
         }
     }
     let make = factory(&o.string_or("modes", "spherical")?, o.bool_or("normalize", true)?, mu)?;
-    let spec = HistorySpec {
-        model,
-        t_end,
-        points: points as usize,
-        reinit,
-        opts: IntegrationOptions::with_tol(tol, tol),
-    };
+    let spec =
+        HistorySpec { model, t_end, points, reinit, opts: IntegrationOptions::with_tol(tol, tol) };
     let mut h = if j2 {
         history(&J2Gravity::of_body(&chief.body), &chief.elements, 0.0, &x0, &make, &spec)
     } else {
@@ -143,18 +131,6 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Histor
     .script()?;
     h.label = format!("{}, {}", h.label, if j2 { "J2" } else { "two-body" });
     Ok(History(Rc::new(h)))
-}
-
-fn index(i: INT) -> RhaiResult<usize> {
-    if (0..6).contains(&i) {
-        Ok(i as usize)
-    } else {
-        Err(runtime_error(format!("constant index {i} out of range: 0 is c1, 5 is c6")))
-    }
-}
-
-fn floats(xs: impl IntoIterator<Item = f64>) -> Array {
-    xs.into_iter().map(Dynamic::from_float).collect()
 }
 
 const PLOT_KEYS: &[&str] = &["title", "grid", "changes", "labels", "size", "orbit_lines", "legend"];
@@ -170,25 +146,17 @@ fn plot_constants(
     file: &str,
     map: &Map,
 ) -> RhaiResult<String> {
-    let o = Options::new(map, "plot_constants", PLOT_KEYS)?;
-    let first = histories
-        .first()
-        .ok_or_else(|| runtime_error("plot_constants: no history to plot"))?
-        .0
-        .clone();
+    let o = Options::new(map, PLOT_KEYS)?;
+    let first = histories.first().ok_or_else(|| runtime_error("no history to plot"))?.0.clone();
     let (rows, cols) = match o.get("grid") {
         None => (2, 3),
         Some(v) => {
-            let g = vector(v, "plot_constants: option `grid`")?;
+            let g = vector(v, "option `grid`")?;
             match g.as_slice() {
                 [r, c] if r * c == 6.0 && r.fract() == 0.0 && c.fract() == 0.0 && *r >= 1.0 => {
                     (*r as usize, *c as usize)
                 }
-                _ => {
-                    return Err(runtime_error(
-                        "plot_constants: `grid` must be [2, 3], [3, 2], [1, 6] or [6, 1]",
-                    ))
-                }
+                _ => return Err(runtime_error("`grid` must be [2, 3], [3, 2], [1, 6] or [6, 1]")),
             }
         }
     };
@@ -196,12 +164,13 @@ fn plot_constants(
     let labels: Vec<String> = match o.get("labels") {
         None => histories.iter().map(|h| h.0.label.clone()).collect(),
         Some(v) => {
-            let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
-                runtime_error("plot_constants: `labels` must be an array of strings")
-            })?;
+            let arr = v
+                .clone()
+                .try_cast::<Array>()
+                .ok_or_else(|| runtime_error("`labels` must be an array of strings"))?;
             if arr.len() != histories.len() {
                 return Err(runtime_error(format!(
-                    "plot_constants: {} labels for {} histories",
+                    "{} labels for {} histories",
                     arr.len(),
                     histories.len()
                 )));
@@ -215,13 +184,8 @@ fn plot_constants(
     )?;
     // The key: in panel `legend` (1..6), or by default after the title (six legends
     // would crowd the panels).
-    let legend_panel = o.number_or("legend", 0.0)?;
-    if !(0.0..=6.0).contains(&legend_panel) || legend_panel.fract() != 0.0 {
-        return Err(runtime_error(format!(
-            "plot_constants: legend = {legend_panel} must be a panel 1..6, or 0 for a key in the title"
-        )));
-    }
-    let title = if legend_panel == 0.0 && histories.len() > 1 {
+    let legend_panel = o.count("legend", 0, 0..=6)?;
+    let title = if legend_panel == 0 && histories.len() > 1 {
         let key: Vec<String> = labels
             .iter()
             .enumerate()
@@ -235,16 +199,8 @@ fn plot_constants(
         title
     };
     let mut grid = Grid::new(title, rows, cols);
-    if let Some(v) = o.get("size") {
-        let s = vector(v, "plot_constants: option `size`")?;
-        match s.as_slice() {
-            [w, h] if (100.0..=20000.0).contains(w) && (100.0..=20000.0).contains(h) => {
-                grid = grid.size(w.round() as u32, h.round() as u32);
-            }
-            _ => {
-                return Err(runtime_error("plot_constants: `size` must be [w, h], 100..=20000 px"))
-            }
-        }
+    if let Some((w, h)) = o.size()? {
+        grid = grid.size(w, h);
     }
     let span = first.times.last().map_or(1.0, |t| (t - first.t0) / first.period);
     for i in 0..6 {
@@ -252,7 +208,7 @@ fn plot_constants(
         let mut fig = Figure2d::new(format!("{sym}: {}", first.names[i]))
             .x_label("t [orbits]")
             .y_label(format!("{sym} [km]"))
-            .legend(legend_panel as usize == i + 1);
+            .legend(legend_panel == i + 1);
         for (k, h) in histories.iter().enumerate() {
             let h = &h.0;
             let c0 = h.constants.first().map_or(0.0, |c| c[i]);
@@ -294,7 +250,7 @@ fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
     }
     let arr = value.clone().try_cast::<Array>().ok_or_else(|| {
         runtime_error(format!(
-            "plot_constants: expected a ConstantsHistory or an array of them, got {}",
+            "expected a ConstantsHistory or an array of them, got {}",
             value.type_name()
         ))
     })?;
@@ -302,9 +258,8 @@ fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
         .enumerate()
         .map(|(i, v)| {
             let t = v.type_name();
-            v.try_cast::<History>().ok_or_else(|| {
-                runtime_error(format!("plot_constants: item {i} is a {t}, not a ConstantsHistory"))
-            })
+            v.try_cast::<History>()
+                .ok_or_else(|| runtime_error(format!("item {i} is a {t}, not a ConstantsHistory")))
         })
         .collect()
 }
@@ -419,7 +374,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             .0
             .states
             .iter()
-            .map(|x| Dynamic::from(super::vecmat::Vector::from_slice(x.as_slice())))
+            .map(|x| Dynamic::from(Vector::from(x)))
             .collect::<Array>())
     );
     reg!(
@@ -434,14 +389,14 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "values",
         ["h: ConstantsHistory", "i: int", "array"],
         "c_i at every sample (i 0-based: 0 is c1).",
-        |h: &mut History, i: INT| Ok(floats(h.0.values(index(i)?).script()?))
+        |h: &mut History, i: INT| Ok(floats(h.0.values(constant_index(i)?).script()?))
     );
     reg!(
         engine,
         "changes",
         ["h: ConstantsHistory", "i: int", "array"],
         "c_i(t) - c_i(t0) at every sample (i 0-based).",
-        |h: &mut History, i: INT| Ok(floats(h.0.changes(index(i)?).script()?))
+        |h: &mut History, i: INT| Ok(floats(h.0.changes(constant_index(i)?).script()?))
     );
     reg!(
         engine,
@@ -456,13 +411,16 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             .collect::<Array>())
     );
     reg!(engine, "correlation", ["h: ConstantsHistory", "i: int", "j: int", "float"], "Pearson correlation of the changes of c_i and c_j (0-based; Fig. 10: c5, c6 are indices 4, 5).",
-        |h: &mut History, i: INT, j: INT| h.0.correlation(index(i)?, index(j)?).script());
+        |h: &mut History, i: INT, j: INT| h.0.correlation(constant_index(i)?, constant_index(j)?).script());
     reg!(
         engine,
         "increment_correlation",
         ["h: ConstantsHistory", "i: int", "j: int", "float"],
         "Pearson correlation of the sample-to-sample increments of c_i and c_j.",
-        |h: &mut History, i: INT, j: INT| h.0.increment_correlation(index(i)?, index(j)?).script()
+        |h: &mut History, i: INT, j: INT| h
+            .0
+            .increment_correlation(constant_index(i)?, constant_index(j)?)
+            .script()
     );
     reg!(
         engine,
@@ -485,17 +443,17 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "CSV text: t,c1..c6,x,y,z,xdot,ydot,zdot,segment.",
         |h: &mut History| Ok(h.0.to_csv())
     );
-    let s = session.clone();
     reg!(
         engine,
         "write_csv",
         ["h: ConstantsHistory", "file: string", "string"],
         "Write the CSV into the output folder (`.csv` added if missing); returns the path.",
-        |h: &mut History, file: &str| { s.write_output(file, "csv", h.0.to_csv().as_bytes()) }
+        session,
+        |h: &mut History, file: &str| session.write_output(file, "csv", h.0.to_csv().as_bytes())
     );
     // h1 - h2: sample by sample; h - c: a constant vector (ModalConstants, Vec or array)
     // subtracted from every sample, e.g. `h - h.first` for the changes.
-    engine.register_fn("-", |a: &mut History, b: Dynamic| -> RhaiResult<History> {
+    op!(engine, "-", |a: &mut History, b: Dynamic| {
         if let Some(b) = b.clone().try_cast::<History>() {
             return Ok(History(Rc::new(a.0.difference(&b.0).script()?)));
         }
@@ -510,33 +468,25 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     });
     reg!(
         engine,
-        "to_string",
+        to_string,
         ["h: ConstantsHistory", "string"],
         "Readable summary.",
-        |h: &mut History| Ok(h.to_string())
-    );
-    reg!(
-        engine,
-        "to_debug",
-        ["h: ConstantsHistory", "string"],
-        "Readable summary.",
-        |h: &mut History| Ok(h.to_string())
+        |h: &mut History| { Ok(h.to_string()) }
     );
 
-    let s = session.clone();
     reg!(engine, "plot_constants", ["histories: ConstantsHistory|array", "file: string", "options: map", "string"],
         "B&S Fig. 10: one panel per modal constant (2 x 3 grid), each history overlaid, time in reference orbits; returns the SVG path.
 /// Options: title, grid ([2, 3] or [3, 2]), changes (plot c_i - c_i(t0)), labels (one per history), size [w, h], orbit_lines (true),
 ///   legend (0: a key after the title, default; k = 1..6: a legend in panel k). Lines break at re-initialisations (red dashed).",
-        |histories: Dynamic, file: &str, options: Map| plot_constants(&s, &histories_of(&histories)?, file, &options));
-    let s = session.clone();
+        session, |histories: Dynamic, file: &str, options: Map| plot_constants(&session, &histories_of(&histories)?, file, &options));
     reg!(
         engine,
         "plot_constants",
         ["histories: ConstantsHistory|array", "file: string", "string"],
         "B&S Fig. 10 with the default options.",
+        session,
         |histories: Dynamic, file: &str| plot_constants(
-            &s,
+            &session,
             &histories_of(&histories)?,
             file,
             &Map::new()

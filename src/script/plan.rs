@@ -2,12 +2,12 @@
 //! `modes.two_burn_scan(...)`, `modes.lqr(...)`, and the `ManeuverPlan` / `LqrResult` types
 //! (B&S Section III.B-C). The numerics are [`crate::astro::control`].
 
-use super::args::{number, vector, Options};
+use super::convert::{floats, number, vector, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::kepler::KeplerChief;
 use super::modes::{six, Modes};
+use super::options::{Options, POINTS};
 use super::session::Session;
-use super::vecmat::{Matrix, Vector};
 use crate::astro::control::grid;
 use crate::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions, ImpulsiveSolution};
 use crate::astro::control::lqr::{lqr, LqrSolution, LqrWeights};
@@ -21,7 +21,6 @@ use crate::astro::dynamics::twobody::TwoBody;
 use crate::astro::elements::oe_diff::TRUTH_TOL;
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::{Mat3, Mat6, Vec3, Vec6};
-use nalgebra::DMatrix;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
@@ -97,43 +96,27 @@ impl fmt::Display for LqrScript {
     }
 }
 
-fn vec_of(x: &[f64]) -> Dynamic {
-    Dynamic::from(Vector::from_slice(x))
+fn vec_of<const N: usize>(x: &nalgebra::SVector<f64, N>) -> Dynamic {
+    Dynamic::from(Vector::from(x))
 }
 
-fn floats(xs: impl IntoIterator<Item = f64>) -> Array {
-    xs.into_iter().map(Dynamic::from_float).collect()
-}
-
-/// Candidate times from `#{ from, to, points }` or `#{ times: [...] }`.
-fn candidates(o: &Options, context: &str) -> RhaiResult<Vec<f64>> {
-    if let Some(t) = o.get("times") {
+/// Candidate times from `#{ from, to, points }` (100 points) or `#{ times: [...] }`.
+fn candidates(o: &Options) -> RhaiResult<Vec<f64>> {
+    if let Some(times) = o.numbers_opt("times")? {
         if o.has("from") || o.has("to") || o.has("points") {
-            return Err(runtime_error(format!(
-                "{context}: give either `times` or `from`/`to`/`points`, not both"
-            )));
+            return Err(runtime_error("give either `times` or `from`/`to`/`points`, not both"));
         }
-        return Ok(vector(t, &format!("{context}: times"))?.iter().copied().collect());
+        return Ok(times);
     }
-    let points = match o.get("points") {
-        Some(p) => p
-            .as_int()
-            .map_err(|_| runtime_error(format!("{context}: option `points` must be an integer")))?,
-        None => 100,
-    };
-    if points < 2 {
-        return Err(runtime_error(format!("{context}: points = {points} must be at least 2")));
-    }
-    grid(o.number("from")?, o.number("to")?, points as usize).script()
+    grid(o.number("from")?, o.number("to")?, o.count("points", 100, POINTS)?).script()
 }
 
 /// Times from an array / Vec of numbers or `#{ from, to, points }`.
-fn times_arg(value: &Dynamic, context: &str) -> RhaiResult<Vec<f64>> {
+fn times_arg(value: &Dynamic) -> RhaiResult<Vec<f64>> {
     if let Some(map) = value.clone().try_cast::<Map>() {
-        let o = Options::new(&map, context, &["from", "to", "points"])?;
-        return candidates(&o, context);
+        return candidates(&Options::within(&map, "times", &["from", "to", "points"])?);
     }
-    Ok(vector(value, &format!("{context}: times"))?.iter().copied().collect())
+    Ok(vector(value, "times")?.iter().copied().collect())
 }
 
 fn mat6_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat6> {
@@ -173,7 +156,7 @@ fn burns_array(plan: &ManeuverPlan) -> Array {
         .map(|b| {
             let mut m = Map::new();
             m.insert("t".into(), Dynamic::from_float(b.t));
-            m.insert("dv".into(), vec_of(b.dv.as_slice()));
+            m.insert("dv".into(), vec_of(&b.dv));
             m.insert("dv_norm".into(), Dynamic::from_float(b.dv.norm()));
             Dynamic::from(m)
         })
@@ -185,13 +168,13 @@ fn applied_map(a: &Applied) -> Map {
     m.insert("times".into(), Dynamic::from(floats(a.linear.iter().map(|s| s.t))));
     m.insert(
         "linear".into(),
-        Dynamic::from(a.linear.iter().map(|s| vec_of(s.x.as_slice())).collect::<Array>()),
+        Dynamic::from(a.linear.iter().map(|s| vec_of(&s.x)).collect::<Array>()),
     );
     m.insert(
         "nonlinear".into(),
-        Dynamic::from(a.nonlinear.iter().map(|s| vec_of(s.x.as_slice())).collect::<Array>()),
+        Dynamic::from(a.nonlinear.iter().map(|s| vec_of(&s.x)).collect::<Array>()),
     );
-    m.insert("residual".into(), vec_of(a.residual.as_slice()));
+    m.insert("residual".into(), vec_of(&a.residual));
     m.insert("position_residual".into(), Dynamic::from_float(a.residual.fixed_rows::<3>(0).norm()));
     m.insert("velocity_residual".into(), Dynamic::from_float(a.residual.fixed_rows::<3>(3).norm()));
     m.insert("max_position_error".into(), Dynamic::from_float(a.max_position_error));
@@ -202,19 +185,12 @@ fn applied_map(a: &Applied) -> Map {
 fn apply_span(p: &PlanScript, map: &Map, extra: &[&str]) -> RhaiResult<(f64, f64, Vec<f64>)> {
     let mut known = vec!["from", "to", "points"];
     known.extend_from_slice(extra);
-    let o = Options::new(map, "apply", &known)?;
+    let o = Options::new(map, &known)?;
     let m = &p.modes.inner;
     let from = o.number_or("from", m.epoch())?;
     let last = p.plan.burns.last().map_or(from, |b| b.t);
     let to = o.number_or("to", last + m.period())?;
-    let points = match o.get("points") {
-        Some(v) => v.as_int().map_err(|_| runtime_error("apply: `points` must be an integer"))?,
-        None => 400,
-    };
-    if points < 2 {
-        return Err(runtime_error("apply: points must be at least 2"));
-    }
-    let times = grid(from, to, points as usize).script()?;
+    let times = grid(from, to, o.count("points", 400, POINTS)?).script()?;
     Ok((from, to, times))
 }
 
@@ -229,34 +205,34 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
 /// `merge` (merge burns split across neighbouring grid points, default false), `merge_angle` (rad, default 5 deg),
 /// `merge_tol` (1e-3), `active_tol` (1e-4), `working_set` (default true; exact).",
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let o = Options::new(&map, "plan_impulsive", &["from", "to", "points", "times", "max_dv", "merge", "merge_angle", "merge_tol", "active_tol", "working_set"])?;
-            let mut opts = ImpulsiveOptions::on(candidates(&o, "plan_impulsive")?);
-            opts.max_dv = o.number_opt("max_dv")?;
-            opts.merge = o.bool_or("merge", false)?;
+            let o = Options::new(&map, &["from", "to", "points", "times", "max_dv", "merge", "merge_angle", "merge_tol", "active_tol", "working_set"])?;
+            let mut opts = ImpulsiveOptions::on(candidates(&o)?);
+            opts.max_dv = o.number_opt("max_dv")?.or(opts.max_dv);
+            opts.merge = o.bool_or("merge", opts.merge)?;
             opts.merge_angle = o.number_or("merge_angle", opts.merge_angle)?;
             opts.merge_tol = o.number_or("merge_tol", opts.merge_tol)?;
             opts.active_tol = o.number_or("active_tol", opts.active_tol)?;
-            opts.working_set = o.bool_or("working_set", true)?;
-            let c0 = six(&c0, "plan_impulsive: c0")?;
-            let c1 = six(&c1, "plan_impulsive: c_target")?;
+            opts.working_set = o.bool_or("working_set", opts.working_set)?;
+            let c0 = six(&c0, "c0")?;
+            let c1 = six(&c1, "c_target")?;
             let sol = plan_impulsive(m.inner.as_ref(), &c0, &c1, &opts).script()?;
             Ok(PlanScript { plan: sol.plan.clone(), modes: m.clone(), certificate: Some(Rc::new(sol)), condition: None, sensitivity: None })
         });
     reg!(engine, "two_burn", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "t1: float", "t2: float", "ManeuverPlan"],
         "Two burns at t1 < t2 from c0 to c_target ([B_c(t1) B_c(t2)] dv = dc*); `condition` and a warning near singular geometry.",
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, t1: Dynamic, t2: Dynamic| {
-            let c0 = six(&c0, "two_burn: c0")?;
-            let c1 = six(&c1, "two_burn: c_target")?;
-            let tb = two_burn(m.inner.as_ref(), &c0, &c1, number(&t1, "two_burn: t1")?, number(&t2, "two_burn: t2")?).script()?;
+            let c0 = six(&c0, "c0")?;
+            let c1 = six(&c1, "c_target")?;
+            let tb = two_burn(m.inner.as_ref(), &c0, &c1, number(&t1, "t1")?, number(&t2, "t2")?).script()?;
             Ok(PlanScript { plan: tb.plan, modes: m.clone(), certificate: None, condition: Some(tb.condition), sensitivity: Some(tb.sensitivity) })
         });
     reg!(engine, "two_burn_scan", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "options: Map", "map"],
         "Two-burn cost of every pair of times of `#{ from, to, points }` or `#{ times }`: #{ best: #{ t1, t2, total_dv, condition }, t1, t2, total_dv, condition } (arrays over the pairs; NaN where singular).",
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let o = Options::new(&map, "two_burn_scan", &["from", "to", "points", "times"])?;
-            let times = candidates(&o, "two_burn_scan")?;
-            let c0 = six(&c0, "two_burn_scan: c0")?;
-            let c1 = six(&c1, "two_burn_scan: c_target")?;
+            let o = Options::new(&map, &["from", "to", "points", "times"])?;
+            let times = candidates(&o)?;
+            let c0 = six(&c0, "c0")?;
+            let c1 = six(&c1, "c_target")?;
             let (pairs, best) = two_burn_scan(m.inner.as_ref(), &c0, &c1, &times).script()?;
             let mut out = Map::new();
             let pair_map = |p: &crate::astro::control::two_burn::PairCost| {
@@ -279,20 +255,14 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
 /// Options: `from`, `to` (required), `q`, `s` (number = multiple of I, 6 numbers = diagonal, or a 6x6 Mat; default q 0, s 0),
 /// `r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).",
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let o = Options::new(&map, "lqr", &["from", "to", "q", "r", "s", "samples"])?;
-            let q = o.get("q").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "lqr: q"))?;
-            let s = o.get("s").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "lqr: s"))?;
-            let r = mat3_weight(o.get("r").ok_or_else(|| runtime_error("lqr: missing option `r` (control weight)"))?, "lqr: r")?;
-            let samples = match o.get("samples") {
-                Some(v) => v.as_int().map_err(|_| runtime_error("lqr: `samples` must be an integer"))?,
-                None => 401,
-            };
-            if samples < 2 {
-                return Err(runtime_error("lqr: samples must be at least 2"));
-            }
-            let c0 = six(&c0, "lqr: c0")?;
-            let c1 = six(&c1, "lqr: c_ref")?;
-            let sol = lqr(m.inner.as_ref(), &c0, &c1, o.number("from")?, o.number("to")?, &LqrWeights { q, r, s }, samples as usize).script()?;
+            let o = Options::new(&map, &["from", "to", "q", "r", "s", "samples"])?;
+            let q = o.get("q").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "q"))?;
+            let s = o.get("s").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "s"))?;
+            let r = mat3_weight(o.require("r", "(control weight)")?, "r")?;
+            let samples = o.count("samples", 401, POINTS)?;
+            let c0 = six(&c0, "c0")?;
+            let c1 = six(&c1, "c_ref")?;
+            let sol = lqr(m.inner.as_ref(), &c0, &c1, o.number("from")?, o.number("to")?, &LqrWeights { q, r, s }, samples).script()?;
             Ok(LqrScript { sol: Rc::new(sol), modes: m.clone(), c_ref: c1 })
         });
 
@@ -409,7 +379,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "eta",
         "Vec",
         "The dual vector eta of Eq. 61.",
-        |p: &mut PlanScript| { Ok(Vector::from_slice(cert(p, "eta")?.eta.as_slice())) }
+        |p: &mut PlanScript| { Ok(Vector::from(&cert(p, "eta")?.eta)) }
     );
     getter!(
         engine,
@@ -478,7 +448,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["plan: ManeuverPlan", "t: float", "ModalConstants"],
         "c(t): piecewise constant, a burn at t_j counted from t_j on (Eq. 56).",
         |p: &mut PlanScript, t: Dynamic| {
-            Ok(p.modes.wrap(p.plan.constants_at(number(&t, "constants_at: t")?)))
+            Ok(p.modes.wrap(p.plan.constants_at(number(&t, "t")?)))
         }
     );
     reg!(
@@ -487,7 +457,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["plan: ManeuverPlan", "times: array|Map", "array"],
         "c(t) on times (an array, or #{ from, to, points }): array of ModalConstants.",
         |p: &mut PlanScript, times: Dynamic| {
-            let ts = times_arg(&times, "history")?;
+            let ts = times_arg(&times)?;
             Ok(p.plan
                 .history(&ts)
                 .into_iter()
@@ -501,9 +471,9 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["plan: ManeuverPlan", "times: array|Map", "array"],
         "The controlled trajectory of the linear model x(t) = Psi(t) c(t) on times: array of Vec.",
         |p: &mut PlanScript, times: Dynamic| {
-            let ts = times_arg(&times, "states")?;
+            let ts = times_arg(&times)?;
             let xs = p.plan.linear(p.modes.inner.as_ref(), &ts).script()?;
-            Ok(xs.iter().map(|s| vec_of(s.x.as_slice())).collect::<Array>())
+            Ok(xs.iter().map(|s| vec_of(&s.x)).collect::<Array>())
         }
     );
     reg!(engine, "apply", ["plan: ManeuverPlan", "chief: Kepler", "options: Map", "map"],
@@ -529,25 +499,23 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
 /// Options: from (default the epoch), to, points (as for Kepler chiefs), frame (\"rotating\" default, or \"lvlh\": the modes' relative-state frame).",
         |p: &mut PlanScript, system: Cr3bpModel, target: Dynamic, map: Map| {
             let (from, to, times) = apply_span(p, &map, &["frame"])?;
-            let o = Options::new(&map, "apply", &["from", "to", "points", "frame"])?;
+            let o = Options::new(&map, &["from", "to", "points", "frame"])?;
             let frame = match o.string_or("frame", "rotating")?.as_str() {
                 "rotating" => Cr3bpFrame::Rotating,
                 "lvlh" | "LVLH" => Cr3bpFrame::Lvlh,
-                other => return Err(runtime_error(format!("apply: frame \"{other}\" must be \"rotating\" or \"lvlh\""))),
+                other => return Err(runtime_error(format!("frame \"{other}\" must be \"rotating\" or \"lvlh\""))),
             };
-            let target0 = six(&target, "apply: target")?;
+            let target0 = six(&target, "target")?;
             let model = Cr3bpNonlinear::new(system.mu(), target0, from, to, frame, IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL)).script()?;
             let applied = p.plan.apply(p.modes.inner.as_ref(), &model, from, to, &times).script()?;
             Ok(applied_map(&applied))
         });
-    let s = session.clone();
     reg!(engine, "to_csv", ["plan: ManeuverPlan", "file: string", "string"],
         "Write the burns as CSV (t, dv_x, dv_y, dv_z, dv, dc1..dc6) into the output folder; returns the path.",
-        |p: &mut PlanScript, file: &str| { s.write_output(file, "csv", p.plan.to_csv().as_bytes()) });
-    let s = session.clone();
+        session, |p: &mut PlanScript, file: &str| { session.write_output(file, "csv", p.plan.to_csv().as_bytes()) });
     reg!(engine, "to_json", ["plan: ManeuverPlan", "file: string", "string"],
         "Write the plan as JSON (burns, constants, total, warnings, and the optimiser's certificate) into the output folder.",
-        |p: &mut PlanScript, file: &str| {
+        session, |p: &mut PlanScript, file: &str| {
             let mut json = p.plan.to_json();
             if let Some(c) = &p.certificate {
                 json["certificate"] = serde_json::json!({
@@ -561,7 +529,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 json["condition"] = serde_json::json!(k);
             }
             let text = serde_json::to_string_pretty(&json).map_err(|e| runtime_error(e.to_string()))?;
-            s.write_output(file, "json", text.as_bytes())
+            session.write_output(file, "json", text.as_bytes())
         });
     reg!(
         engine,
@@ -598,7 +566,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "u",
         "array",
         "Control acceleration on the samples: array of Vec.",
-        |l: &mut LqrScript| { Ok(l.sol.u.iter().map(|u| vec_of(u.as_slice())).collect::<Array>()) }
+        |l: &mut LqrScript| { Ok(l.sol.u.iter().map(vec_of).collect::<Array>()) }
     );
     getter!(
         engine,
@@ -649,7 +617,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "k0",
         "Mat",
         "The Riccati solution K(t0).",
-        |l: &mut LqrScript| { Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| l.sol.k0[(i, j)]))) }
+        |l: &mut LqrScript| { Ok(Matrix::from(&l.sol.k0)) }
     );
     reg!(
         engine,
@@ -657,8 +625,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["lqr: LqrResult", "t: float", "Mat"],
         "K(t) of the backward Riccati solution (Eq. 55).",
         |l: &mut LqrScript, t: Dynamic| {
-            let k = l.sol.gain_at(number(&t, "gain: t")?).script()?;
-            Ok(Matrix(DMatrix::from_fn(6, 6, |i, j| k[(i, j)])))
+            Ok(Matrix::from(&l.sol.gain_at(number(&t, "t")?).script()?))
         }
     );
     reg!(
@@ -671,9 +638,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 .times
                 .iter()
                 .zip(&l.sol.dc)
-                .map(|(&t, d)| {
-                    Ok(vec_of((l.modes.inner.psi(t).script()? * (l.c_ref + d)).as_slice()))
-                })
+                .map(|(&t, d)| Ok(vec_of(&(l.modes.inner.psi(t).script()? * (l.c_ref + d)))))
                 .collect::<RhaiResult<Array>>()
         }
     );
@@ -686,7 +651,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             l.sol
                 .times
                 .iter()
-                .map(|&t| Ok(vec_of((l.modes.inner.psi(t).script()? * l.c_ref).as_slice())))
+                .map(|&t| Ok(vec_of(&(l.modes.inner.psi(t).script()? * l.c_ref))))
                 .collect::<RhaiResult<Array>>()
         }
     );

@@ -2,8 +2,9 @@
 //! session's output folder. The figure model is [`crate::plot`]; this file only reads the
 //! option maps.
 
-use super::args::{number, vector, Options};
+use super::convert::{finite, number, vector};
 use super::errors::{runtime_error, RhaiResult};
+use super::options::Options;
 use super::session::Session;
 use crate::plot::{
     Color, Figure2d, Figure3d, Grid, LineStyle, MarkerShape, Markers, Series, VLine,
@@ -52,39 +53,47 @@ fn plot_map(session: &Session, map: &Map) -> RhaiResult<String> {
         Some(k) => k
             .clone()
             .into_string()
-            .map_err(|t| runtime_error(format!("plot: option `kind` must be a string, got {t}")))?,
+            .map_err(|t| runtime_error(format!("option `kind` must be a string, got {t}")))?,
         None if map.contains_key("grid") || map.contains_key("panels") => "grid".to_string(),
         None => "2d".to_string(),
     };
     let file = |o: &Options| -> RhaiResult<String> {
         if !o.has("file") {
-            return Err(runtime_error("plot: missing option `file` (e.g. file: \"fig.svg\")"));
+            return Err(runtime_error("missing option `file` (e.g. file: \"fig.svg\")"));
         }
         o.string_or("file", "")
     };
     match kind.as_str() {
         "2d" => {
-            let o = Options::new(map, "plot", FIG2D_KEYS)?;
+            let o = Options::new(map, FIG2D_KEYS)?;
             let file = file(&o)?;
-            let mut fig = figure2d(&o, "plot")?;
-            if let Some((w, h)) = size(&o)? {
+            let mut fig = figure2d(&o, "")?;
+            if let Some((w, h)) = o.size()? {
                 fig = fig.size(w, h);
             }
             session.write_svg(&file, &fig)
         }
         "3d" => {
-            let o = Options::new(map, "plot (3d)", FIG3D_KEYS)?;
+            let o = Options::within(map, "plot (3d)", FIG3D_KEYS)?;
             let file = file(&o)?;
             session.write_svg(&file, &figure3d(&o)?)
         }
         "grid" => {
-            let o = Options::new(map, "plot (grid)", GRID_KEYS)?;
+            let o = Options::within(map, "plot (grid)", GRID_KEYS)?;
             let file = file(&o)?;
             session.write_svg(&file, &grid(&o)?)
         }
-        other => {
-            Err(runtime_error(format!("plot: unknown kind \"{other}\" (known: 2d, 3d, grid)")))
-        }
+        other => Err(runtime_error(format!("unknown kind \"{other}\" (known: 2d, 3d, grid)"))),
+    }
+}
+
+/// `item` inside context `ctx` ("plot (3d): series[2]"; just `item` at the top level, where
+/// the guard names `plot`).
+fn within(ctx: &str, item: &str) -> String {
+    if ctx.is_empty() {
+        item.to_string()
+    } else {
+        format!("{ctx}: {item}")
     }
 }
 
@@ -101,8 +110,8 @@ fn figure2d(o: &Options, ctx: &str) -> RhaiResult<Figure2d> {
         fig = fig.y_range(lo, hi);
     }
     for (i, m) in maps(o, "series")?.iter().enumerate() {
-        let what = format!("{ctx}: series[{i}]");
-        let s = Options::new(m, &what, SERIES_KEYS)?;
+        let what = within(ctx, &format!("series[{i}]"));
+        let s = Options::within(m, &what, SERIES_KEYS)?;
         if s.has("z") {
             return Err(runtime_error(format!("{what}: `z` needs kind: \"3d\"")));
         }
@@ -110,8 +119,8 @@ fn figure2d(o: &Options, ctx: &str) -> RhaiResult<Figure2d> {
         fig = fig.series(series_style(Series::new(pts), &s, &what)?);
     }
     for (i, m) in maps(o, "markers")?.iter().enumerate() {
-        let what = format!("{ctx}: markers[{i}]");
-        let s = Options::new(m, &what, MARKER_KEYS)?;
+        let what = within(ctx, &format!("markers[{i}]"));
+        let s = Options::within(m, &what, MARKER_KEYS)?;
         if s.has("z") {
             return Err(runtime_error(format!("{what}: `z` needs kind: \"3d\"")));
         }
@@ -119,7 +128,7 @@ fn figure2d(o: &Options, ctx: &str) -> RhaiResult<Figure2d> {
         fig = fig.markers(marker_style(Markers::new(pts), &s, &what)?);
     }
     if let Some(v) = o.get("vlines") {
-        fig.vlines = vlines(v, &format!("{ctx}: vlines"))?;
+        fig.vlines = vlines(v, &within(ctx, "vlines"))?;
     }
     Ok(fig)
 }
@@ -134,7 +143,7 @@ fn figure3d(o: &Options) -> RhaiResult<Figure3d> {
         )
         .equal_aspect(o.bool_or("equal", false)?)
         .legend(o.bool_or("legend", true)?);
-    if let Some((w, h)) = size(o)? {
+    if let Some((w, h)) = o.size()? {
         fig = fig.size(w, h);
     }
     if let Some((el, az)) = pair(o, "view")? {
@@ -142,13 +151,13 @@ fn figure3d(o: &Options) -> RhaiResult<Figure3d> {
     }
     for (i, m) in maps(o, "series")?.iter().enumerate() {
         let what = format!("{ctx}: series[{i}]");
-        let s = Options::new(m, &what, SERIES_KEYS)?;
+        let s = Options::within(m, &what, SERIES_KEYS)?;
         let pts = points::<3>(&s, &what)?;
         fig = fig.series(series_style(Series::new(pts), &s, &what)?);
     }
     for (i, m) in maps(o, "markers")?.iter().enumerate() {
         let what = format!("{ctx}: markers[{i}]");
-        let s = Options::new(m, &what, MARKER_KEYS)?;
+        let s = Options::within(m, &what, MARKER_KEYS)?;
         let pts = points::<3>(&s, &what)?;
         fig = fig.markers(marker_style(Markers::new(pts), &s, &what)?);
     }
@@ -157,22 +166,25 @@ fn figure3d(o: &Options) -> RhaiResult<Figure3d> {
 
 fn grid(o: &Options) -> RhaiResult<Grid> {
     let (rows, cols) = match pair(o, "grid")? {
-        Some((r, c)) => (count(r, "plot (grid): grid rows")?, count(c, "plot (grid): grid cols")?),
+        Some((r, c)) => (
+            grid_dimension(r, "plot (grid): grid rows")?,
+            grid_dimension(c, "plot (grid): grid cols")?,
+        ),
         None => return Err(runtime_error("plot (grid): missing option `grid: [rows, cols]`")),
     };
     let mut grid = Grid::new(o.string_or("title", "")?, rows, cols);
-    if let Some((w, h)) = size(o)? {
+    if let Some((w, h)) = o.size()? {
         grid = grid.size(w, h);
     }
     for (i, m) in maps(o, "panels")?.iter().enumerate() {
         let ctx = format!("plot (grid): panels[{i}]");
-        let p = Options::new(m, &ctx, PANEL_KEYS)?;
+        let p = Options::within(m, &ctx, PANEL_KEYS)?;
         grid = grid.panel(figure2d(&p, &ctx)?);
     }
     Ok(grid)
 }
 
-fn count(x: f64, what: &str) -> RhaiResult<usize> {
+fn grid_dimension(x: f64, what: &str) -> RhaiResult<usize> {
     if (1.0..=50.0).contains(&x) && x.fract() == 0.0 {
         Ok(x as usize)
     } else {
@@ -183,7 +195,7 @@ fn count(x: f64, what: &str) -> RhaiResult<usize> {
 /// An optional `[a, b]` option.
 fn pair(o: &Options, key: &str) -> RhaiResult<Option<(f64, f64)>> {
     let Some(v) = o.get(key) else { return Ok(None) };
-    let what = format!("plot: option `{key}`");
+    let what = format!("option `{key}`");
     let v = vector(v, &what)?;
     if v.len() != 2 || !v.iter().all(|x| x.is_finite()) {
         return Err(runtime_error(format!("{what} must be two finite numbers [a, b]")));
@@ -191,34 +203,18 @@ fn pair(o: &Options, key: &str) -> RhaiResult<Option<(f64, f64)>> {
     Ok(Some((v[0], v[1])))
 }
 
-fn size(o: &Options) -> RhaiResult<Option<(u32, u32)>> {
-    match pair(o, "size")? {
-        None => Ok(None),
-        Some((w, h)) if (100.0..=20000.0).contains(&w) && (100.0..=20000.0).contains(&h) => {
-            Ok(Some((w.round() as u32, h.round() as u32)))
-        }
-        Some((w, h)) => Err(runtime_error(format!(
-            "plot: option `size` = [{w}, {h}]: width and height must be 100..=20000 px"
-        ))),
-    }
-}
-
 /// An optional array of maps.
 fn maps(o: &Options, key: &str) -> RhaiResult<Vec<Map>> {
     let Some(v) = o.get(key) else { return Ok(Vec::new()) };
     let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
-        runtime_error(format!(
-            "plot: option `{key}` must be an array of maps, got {}",
-            v.type_name()
-        ))
+        runtime_error(format!("option `{key}` must be an array of maps, got {}", v.type_name()))
     })?;
     arr.into_iter()
         .enumerate()
         .map(|(i, item)| {
             let t = item.type_name();
-            item.try_cast::<Map>().ok_or_else(|| {
-                runtime_error(format!("plot: {key}[{i}] must be a map #{{...}}, got {t}"))
-            })
+            item.try_cast::<Map>()
+                .ok_or_else(|| runtime_error(format!("{key}[{i}] must be a map #{{...}}, got {t}")))
         })
         .collect()
 }
@@ -312,14 +308,6 @@ fn color(s: &Options, what: &str) -> RhaiResult<Option<Color>> {
     Color::parse(&text).map(Some).map_err(|e| runtime_error(format!("{what}: {e}")))
 }
 
-fn pixels(s: &Options, key: &str, max: f64, what: &str) -> RhaiResult<Option<u32>> {
-    match s.number_opt(key)? {
-        None => Ok(None),
-        Some(x) if (1.0..=max).contains(&x) => Ok(Some(x.round() as u32)),
-        Some(x) => Err(runtime_error(format!("{what}: `{key}` = {x} must be 1..={max} px"))),
-    }
-}
-
 fn series_style<const D: usize>(
     mut series: Series<D>,
     s: &Options,
@@ -331,7 +319,7 @@ fn series_style<const D: usize>(
         series.style = LineStyle::parse(&s.string_or("style", "")?)
             .map_err(|e| runtime_error(format!("{what}: {e}")))?;
     }
-    if let Some(w) = pixels(s, "width", 20.0, what)? {
+    if let Some(w) = s.pixels("width", 1..=20)? {
         series.width = w;
     }
     Ok(series)
@@ -348,7 +336,7 @@ fn marker_style<const D: usize>(
         markers.shape = MarkerShape::parse(&s.string_or("shape", "")?)
             .map_err(|e| runtime_error(format!("{what}: {e}")))?;
     }
-    if let Some(size) = pixels(s, "size", 30.0, what)? {
+    if let Some(size) = s.pixels("size", 1..=30)? {
         markers.size = size;
     }
     Ok(markers)
@@ -363,7 +351,7 @@ fn vlines(v: &Dynamic, what: &str) -> RhaiResult<Vec<VLine>> {
             .map(|(i, item)| {
                 let w = format!("{what}[{i}]");
                 if let Some(m) = item.clone().try_cast::<Map>() {
-                    let o = Options::new(&m, &w, &["x", "style", "color"])?;
+                    let o = Options::within(&m, &w, &["x", "style", "color"])?;
                     let mut line = VLine::new(o.number("x")?);
                     if o.has("style") {
                         line.style = LineStyle::parse(&o.string_or("style", "")?)
@@ -374,7 +362,7 @@ fn vlines(v: &Dynamic, what: &str) -> RhaiResult<Vec<VLine>> {
                     }
                     Ok(line)
                 } else {
-                    Ok(VLine::new(super::args::finite(item, &w)?))
+                    Ok(VLine::new(finite(item, &w)?))
                 }
             })
             .collect();

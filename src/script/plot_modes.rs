@@ -2,9 +2,10 @@
 //! number of orbits, B&S Fig. 2-3 (normalised modes, initial points as dots) and, with
 //! `c: ...`, the weighted modes c_i psi_i(t) that sum to a relative orbit (Fig. 5-6).
 
-use super::args::{vector, Options};
+use super::convert::{mode_number, vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::{six, Modes};
+use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::modes::sweep::sample_times;
 use crate::astro::{Mat6, Vec6};
@@ -33,51 +34,31 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
 }
 
 fn int_list(v: &Dynamic, what: &str) -> RhaiResult<Vec<usize>> {
-    let xs = vector(v, what)?;
-    xs.iter()
-        .map(|x| {
-            if (1.0..=6.0).contains(x) && x.fract() == 0.0 {
-                Ok(*x as usize)
-            } else {
-                Err(runtime_error(format!(
-                    "{what}: {x} is not a mode number 1..6 (modes are numbered as in the papers)"
-                )))
-            }
-        })
-        .collect()
+    vector(v, what)?.iter().map(|x| mode_number(*x, what)).collect()
 }
 
 fn plot_modes(session: &Session, m: &Modes, file: &str, map: &Map) -> RhaiResult<String> {
-    let o = Options::new(map, "plot_modes", KEYS)?;
+    let o = Options::new(map, KEYS)?;
     let orbits = o.number_or("orbits", 1.0)?;
-    let points = o.number_or("points", 400.0)?;
-    if !((2.0..=1e5).contains(&points) && points.fract() == 0.0) {
-        return Err(runtime_error(format!(
-            "plot_modes: points = {points} must be an integer in 2..=100000"
-        )));
-    }
+    let points = o.count("points", 400, POINTS)?;
     let three_d = match o.string_or("plane", "xy")?.as_str() {
         "xy" => false,
         "3d" => true,
-        other => {
-            return Err(runtime_error(format!(
-                "plot_modes: plane \"{other}\" unknown (known: xy, 3d)"
-            )))
-        }
+        other => return Err(runtime_error(format!("plane \"{other}\" unknown (known: xy, 3d)"))),
     };
     let weights = match o.get("c") {
-        Some(c) => Some(six(c, "plot_modes: c")?),
+        Some(c) => Some(six(c, "option `c`")?),
         None => None,
     };
     let flips = match o.get("flip") {
-        Some(v) => int_list(v, "plot_modes: flip")?,
+        Some(v) => int_list(v, "option `flip`")?,
         None => Vec::new(),
     };
-    let times = sample_times(m.inner.as_ref(), orbits, points as usize).script()?;
+    let times = sample_times(m.inner.as_ref(), orbits, points).script()?;
     let psis: Vec<Mat6> =
         times.iter().map(|t| m.inner.psi(*t)).collect::<crate::astro::Result<_>>().script()?;
     let selected = match o.get("modes") {
-        Some(v) => int_list(v, "plot_modes: modes")?,
+        Some(v) => int_list(v, "option `modes`")?,
         None if three_d => (1..=6).collect(),
         None => (1..=6)
             .filter(|k| {
@@ -132,25 +113,12 @@ fn plot_modes(session: &Session, m: &Modes, file: &str, map: &Map) -> RhaiResult
                 })
                 .collect::<Vec<_>>(),
         ),
-        (true, None) => {
-            return Err(runtime_error("plot_modes: `total: true` needs the constants `c`"))
-        }
+        (true, None) => return Err(runtime_error("`total: true` needs the constants `c`")),
         _ => None,
     };
     let equal = o.bool_or("equal", true)?;
     let chief = o.bool_or("chief", false)?;
-    let size = match o.get("size") {
-        Some(v) => {
-            let s = vector(v, "plot_modes: size")?;
-            if s.len() != 2 || s.iter().any(|x| !(100.0..=4000.0).contains(x)) {
-                return Err(runtime_error(
-                    "plot_modes: size must be [width, height] in 100..4000 px",
-                ));
-            }
-            Some((s[0] as u32, s[1] as u32))
-        }
-        None => None,
-    };
+    let size = o.size()?;
     let starts: Vec<[f64; 3]> = paths
         .iter()
         .filter_map(|(_, p)| p.first().copied())

@@ -1,20 +1,22 @@
 //! Unit helpers at the script's edges. Inside relmo everything is km, s, km/s and rad.
 
-use super::args::number;
+use super::convert::number;
+use super::session::Session;
 use crate::astro::constants::DAY;
 use rhai::{Dynamic, Engine};
+use std::rc::Rc;
 
 /// Register the unit helpers. Each accepts integers or floats.
-pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Session>) {
+pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     reg!(
         engine,
         "deg",
         ["degrees: float", "float"],
         "Degrees to radians: `deg(180)` is pi.",
-        |x: Dynamic| { Ok(number(&x, "deg: degrees")?.to_radians()) }
+        |x: Dynamic| { Ok(number(&x, "degrees")?.to_radians()) }
     );
     reg!(engine, "rad2deg", ["radians: float", "float"], "Radians to degrees.", |x: Dynamic| {
-        Ok(number(&x, "rad2deg: radians")?.to_degrees())
+        Ok(number(&x, "radians")?.to_degrees())
     });
     reg!(
         engine,
@@ -31,12 +33,12 @@ pub fn register(engine: &mut Engine, _session: &std::rc::Rc<super::session::Sess
         "mps",
         ["metres_per_second: float", "float"],
         "m/s to km/s: `mps(2.7)` is 0.0027.",
-        |x: Dynamic| { Ok(number(&x, "mps")? / 1000.0) }
+        |x: Dynamic| { Ok(number(&x, "metres_per_second")? / 1000.0) }
     );
     reg!(engine, "to_mps", ["km_per_second: float", "float"], "km/s to m/s.", |x: Dynamic| {
-        Ok(number(&x, "to_mps")? * 1000.0)
+        Ok(number(&x, "km_per_second")? * 1000.0)
     });
     reg!(engine, "to_days", ["seconds: float", "float"], "Seconds to days.", |x: Dynamic| {
-        Ok(number(&x, "to_days")? / DAY)
+        Ok(number(&x, "seconds")? / DAY)
     });
 }
