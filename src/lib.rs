@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod astro;
+pub mod figures;
 pub mod output;
 pub mod plot;
 pub mod script;

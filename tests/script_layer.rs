@@ -159,3 +159,48 @@ fn vec_and_mat_sizes_are_capped_by_the_array_limit() {
     assert!(error("identity(100000)").message.contains("n = 100000 must be in 0..=3162"));
     assert_eq!(value("identity(3).rows()").as_int().unwrap(), 3);
 }
+
+#[test]
+fn the_figure_recipes_take_domain_types() {
+    use relmo::astro::dynamics::cr3bp::Cr3bpModel;
+    use relmo::astro::periodic::corrector::CorrectorOptions;
+    use relmo::astro::periodic::PeriodicOrbit;
+    use relmo::figures::orbit::{orbit, OrbitFigure, View};
+    use relmo::plot::render_svg;
+    // The stable L2 halo of B&S (T = 9.504 d), corrected by the core, drawn without the
+    // script layer.
+    let em = Cr3bpModel::by_name("earth-moon").unwrap();
+    let x0 = relmo::astro::Vec6::new(
+        1.070065584137696,
+        0.0,
+        0.201560570477268,
+        0.0,
+        -0.186035812031924,
+        0.0,
+    );
+    let halo =
+        PeriodicOrbit::correct_guess(em, &x0, 2.188611244561926, &CorrectorOptions::default())
+            .unwrap();
+    let xz = OrbitFigure { view: View::Plane(0, 2), points: 50, ..OrbitFigure::default() };
+    let svg = render_svg(&orbit(&halo, &xz).unwrap()).unwrap();
+    for text in ["x [LU]", "z [LU]", "L1, L2", "Moon", "epoch", "T = 9.5040 d"] {
+        assert!(svg.contains(text), "missing {text}");
+    }
+}
+
+#[test]
+fn the_mode_figure_takes_its_axis_unit_from_the_modes_not_their_label() {
+    let dir = std::env::temp_dir().join("relmo-script-layer-units");
+    let relmo = Relmo::new(Settings { out_dir: dir.clone(), ..Settings::default() });
+    let chief = "let k = kepler(#{ a: 8600, e: 0.2, i: 0.4, f: 1 });";
+    for (modes, unit) in [
+        ("k.modes()", "[normalised]"),
+        ("k.modes(\"spherical\", #{ normalize: false })", "[km]"),
+        ("k.modes(\"cartesian\", #{ normalize: false })", "[km]"),
+    ] {
+        let code = format!("{chief} plot_modes({modes}, \"u.svg\")");
+        let path = relmo.eval("<t>", &mut Scope::new(), &code).unwrap().into_string().unwrap();
+        let svg = std::fs::read_to_string(path).unwrap();
+        assert!(svg.contains(&format!("x (radial) {unit}")), "{modes}: {unit}");
+    }
+}

@@ -10,6 +10,7 @@
 //! | `grid.rs` | [`Grid`] of 2D panels |
 //! | `draw.rs` | pixel-space drawing: clipped lines, markers, legend, tick labels |
 //! | `error.rs` | [`PlotError`] |
+//! | `mod.rs` | [`Render`], [`Figure`] (any of the three), [`write_svg`], [`resolve_in`] |
 //!
 //! Data policy: non-finite points (NaN, infinities) are dropped and a line is broken
 //! there; a series or marker set with no point at all is [`PlotError::Empty`], one whose
@@ -63,6 +64,46 @@ impl Render for Grid {
     fn render_svg(&self) -> Result<String, PlotError> {
         self.validate()?;
         svg_string(self.pixel_size(), |area| self.draw_into(area))
+    }
+}
+
+/// Any of the three kinds of figure, for recipes whose kind depends on an option (a 3D view
+/// or a plane projection).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Figure {
+    /// A 2D figure.
+    TwoD(Figure2d),
+    /// A 3D figure.
+    ThreeD(Figure3d),
+    /// A grid of 2D panels.
+    Grid(Grid),
+}
+
+impl Render for Figure {
+    fn render_svg(&self) -> Result<String, PlotError> {
+        match self {
+            Figure::TwoD(f) => f.render_svg(),
+            Figure::ThreeD(f) => f.render_svg(),
+            Figure::Grid(g) => g.render_svg(),
+        }
+    }
+}
+
+impl From<Figure2d> for Figure {
+    fn from(f: Figure2d) -> Self {
+        Figure::TwoD(f)
+    }
+}
+
+impl From<Figure3d> for Figure {
+    fn from(f: Figure3d) -> Self {
+        Figure::ThreeD(f)
+    }
+}
+
+impl From<Grid> for Figure {
+    fn from(g: Grid) -> Self {
+        Figure::Grid(g)
     }
 }
 

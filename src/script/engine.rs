@@ -257,7 +257,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::periodic::register(engine, session);
     super::elements::register(engine, session);
     super::plot::register(engine, session);
-    super::plot_modes::register(engine, session);
+    super::figures::register(engine, session);
     super::plan::register(engine, session);
     super::perturb::register(engine, session);
     register_checks(engine, session);

@@ -147,7 +147,7 @@ pub fn chief_modes(
         if normalize { ", normalised (Eq. 26)" } else { ", unnormalised" },
         if el != chief.elements { ", nearby chief (epsilon)" } else { "" }
     );
-    Ok(Modes::new(inner.script()?, label, "km", "s"))
+    Ok(Modes::new(inner.script()?, label, ("km", "s"), normalize))
 }
 
 fn wrap<F: FundamentalSolutions + 'static>(

@@ -15,10 +15,10 @@
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
 //! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
 //! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, Floquet `orbit.modes()` |
-//! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51, Fig. 10), `plot_constants`, CSV |
+//! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51), CSV |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
 //! | [`elements`] | E&B geometric elements: `orbit.geometric()`, `orbit.elements(x, t)`, `ElementSet`, `g.natural`, `g.shoot` -> `Transfer` |
-//! | [`plot_modes`] | `plot_modes(modes, file, #{...})`: B&S Fig. 2-3, 5-6 |
+//! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes`: the recipes of [`crate::figures`] |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 
@@ -109,6 +109,7 @@ pub mod cr3bp;
 pub mod elements;
 pub mod engine;
 pub mod errors;
+pub mod figures;
 pub mod kepler;
 pub mod modes;
 pub mod options;
@@ -116,7 +117,6 @@ pub mod periodic;
 pub mod perturb;
 pub mod plan;
 pub mod plot;
-pub mod plot_modes;
 pub mod resolver;
 pub mod session;
 pub mod units;

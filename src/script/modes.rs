@@ -25,6 +25,9 @@ pub struct Modes {
     pub length_unit: &'static str,
     /// Time unit ("s" or "TU").
     pub time_unit: &'static str,
+    /// Whether the modes are normalised (B&S Eq. 26): dimensionless columns, constants in
+    /// the length unit.
+    pub normalised: bool,
 }
 
 impl Modes {
@@ -32,10 +35,10 @@ impl Modes {
     pub fn new(
         inner: Rc<dyn FundamentalSolutions>,
         label: impl Into<String>,
-        length_unit: &'static str,
-        time_unit: &'static str,
+        (length_unit, time_unit): (&'static str, &'static str),
+        normalised: bool,
     ) -> Self {
-        Modes { inner, label: label.into(), length_unit, time_unit }
+        Modes { inner, label: label.into(), length_unit, time_unit, normalised }
     }
 
     /// Constants as the script type.

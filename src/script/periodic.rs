@@ -17,6 +17,7 @@ use crate::astro::modes::Normalized;
 use crate::astro::periodic::corrector::CorrectorOptions;
 use crate::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
 use crate::astro::periodic::{OrbitKind, PeriodicOrbit};
+use crate::figures::orbit::name as orbit_name;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::io::IsTerminal;
 use std::rc::Rc;
@@ -172,19 +173,11 @@ fn select(fam: &Family, sel: &Selector, near: Option<f64>) -> RhaiResult<Orbit> 
     fam.select(sel, near).script().map(|o| Orbit(Rc::new(o)))
 }
 
-fn orbit_kind_label(o: &PeriodicOrbit) -> String {
-    if o.planar {
-        o.kind.name().to_string()
-    } else {
-        format!("{} ({})", o.kind.name(), if o.state0[2] >= 0.0 { "north" } else { "south" })
-    }
-}
-
 fn describe_orbit(o: &PeriodicOrbit) -> String {
     let s: Vec<String> = o.state0.iter().map(|x| format!("{x:.12}")).collect();
     format!(
         "Orbit {}: T = {:.9} TU = {:.6} d, C = {:.9}, x0 = ({}), closure {:.1e}",
-        orbit_kind_label(o),
+        orbit_name(o),
         o.period,
         o.period_days(),
         o.jacobi(),
@@ -199,12 +192,12 @@ fn modes_of(o: &PeriodicOrbit, opts: &Map) -> RhaiResult<Modes> {
     let fo = FloquetOptions { v1_sign: sign, ..FloquetOptions::default() };
     let fm = FloquetModes::new(o, &fo).script()?;
     let base =
-        format!("Floquet modes of the {} orbit, T = {:.6} d", orbit_kind_label(o), o.period_days());
+        format!("Floquet modes of the {} orbit, T = {:.6} d", orbit_name(o), o.period_days());
     if op.bool_or("normalized", false)? {
         let n = Normalized::new(fm).script()?;
-        Ok(Modes::new(Rc::new(n), format!("{base}, normalised"), "LU", "TU"))
+        Ok(Modes::new(Rc::new(n), format!("{base}, normalised"), ("LU", "TU"), true))
     } else {
-        Ok(Modes::new(Rc::new(fm), base, "LU", "TU"))
+        Ok(Modes::new(Rc::new(fm), base, ("LU", "TU"), false))
     }
 }
 
@@ -424,30 +417,6 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 .collect::<Array>())
         }
     );
-    let s = session.clone();
-    reg!(engine, "plot_orbit", ["orbit: Orbit", "file: string", "options: map", "string"],
-        "Plot one period of an orbit in the rotating frame (LU) with P2 (the Moon) and the libration points L1, L2. Options: plane (\"3d\" default, \"xy\", \"xz\", \"yz\"), points (600), title, moon (true), lpoints (true), epoch (true: a dot at the epoch state), size: [w, h]. Returns the path.",
-        |o: &mut Orbit, file: &str, options: Map| plot_orbit(&s, &o.0, file, &options));
-    let s = session.clone();
-    reg!(
-        engine,
-        "plot_orbit",
-        ["orbit: Orbit", "file: string", "string"],
-        "Plot an orbit with the default options (see the three-argument form).",
-        |o: &mut Orbit, file: &str| plot_orbit(&s, &o.0, file, &Map::new())
-    );
-    let s = session.clone();
-    reg!(engine, "plot_family", ["family: Family", "file: string", "options: map", "string"],
-        "Plot a family as two panels: period (days) vs Jacobi constant, and the two stability indices vs period, with the linearly stable members marked. Options: title, size: [w, h], mark: an Orbit to mark (a star). Returns the path.",
-        |f: &mut FamilyRef, file: &str, options: Map| plot_family(&s, &f.0, file, &options));
-    let s = session.clone();
-    reg!(
-        engine,
-        "plot_family",
-        ["family: Family", "file: string", "string"],
-        "Plot a family with the default options (see the three-argument form).",
-        |f: &mut FamilyRef, file: &str| plot_family(&s, &f.0, file, &Map::new())
-    );
 }
 
 fn describe_family(f: &Family) -> String {
@@ -466,185 +435,4 @@ fn describe_family(f: &Family) -> String {
         b * tu,
         stable
     )
-}
-
-const ORBIT_PLOT_KEYS: &[&str] = &["plane", "points", "title", "moon", "lpoints", "size", "epoch"];
-
-fn plot_orbit(session: &Session, o: &PeriodicOrbit, file: &str, map: &Map) -> RhaiResult<String> {
-    use crate::plot::{Color, Figure2d, Figure3d, MarkerShape, Markers, Series};
-    let op = Options::new(map, ORBIT_PLOT_KEYS)?;
-    let points = op.count("points", 600, POINTS)?;
-    let plane = op.string_or("plane", "3d")?;
-    let default_title = format!("{}, T = {:.4} d", orbit_kind_label(o), o.period_days());
-    let title = op.string_or("title", &default_title)?;
-    let states = o.trajectory(points).script()?;
-    let p2 = o.model.dynamics.primary2();
-    let lps: Vec<[f64; 3]> = [1usize, 2]
-        .iter()
-        .map(|&k| o.model.dynamics.collinear_point(k).map(|p| [p.x, p.y, p.z]))
-        .collect::<crate::astro::Result<_>>()
-        .script()?;
-    let (moon, lp, epoch) =
-        (op.bool_or("moon", true)?, op.bool_or("lpoints", true)?, op.bool_or("epoch", true)?);
-    let x0 = o.state0;
-    let written = if plane == "3d" {
-        let mut fig =
-            Figure3d::new(title).labels("x [LU]", "y [LU]", "z [LU]").equal_aspect(true).series(
-                Series::new(states.iter().map(|(_, x)| [x[0], x[1], x[2]]))
-                    .label("orbit")
-                    .color(Color::cycle(0)),
-            );
-        if moon {
-            fig = fig.markers(
-                Markers::new([[p2.x, p2.y, p2.z]])
-                    .label("Moon")
-                    .shape(MarkerShape::Dot)
-                    .color(Color::GRAY)
-                    .size(7),
-            );
-        }
-        if lp {
-            fig = fig.markers(Markers::new(lps.clone()).label("L1, L2").shape(MarkerShape::Cross));
-        }
-        if epoch {
-            fig = fig.markers(
-                Markers::new([[x0[0], x0[1], x0[2]]])
-                    .label("epoch")
-                    .shape(MarkerShape::Triangle)
-                    .color(Color::cycle(1)),
-            );
-        }
-        if let Some((w, h)) = op.size()? {
-            fig = fig.size(w, h);
-        }
-        session.write_svg(file, &fig)
-    } else {
-        let (i, j) = match plane.as_str() {
-            "xy" => (0, 1),
-            "xz" => (0, 2),
-            "yz" => (1, 2),
-            p => return Err(runtime_error(format!("plane \"{p}\": 3d, xy, xz or yz"))),
-        };
-        let names = ["x [LU]", "y [LU]", "z [LU]"];
-        let pt = |v: [f64; 3]| [v[i], v[j]];
-        let mut fig =
-            Figure2d::new(title).x_label(names[i]).y_label(names[j]).equal_aspect(true).series(
-                Series::new(states.iter().map(|(_, x)| [x[i], x[j]]))
-                    .label("orbit")
-                    .color(Color::cycle(0)),
-            );
-        if moon {
-            fig = fig.markers(
-                Markers::new([pt([p2.x, p2.y, p2.z])])
-                    .label("Moon")
-                    .shape(MarkerShape::Dot)
-                    .color(Color::GRAY)
-                    .size(7),
-            );
-        }
-        if lp {
-            fig = fig.markers(
-                Markers::new(lps.iter().map(|v| pt(*v))).label("L1, L2").shape(MarkerShape::Cross),
-            );
-        }
-        if epoch {
-            fig = fig.markers(
-                Markers::new([pt([x0[0], x0[1], x0[2]])])
-                    .label("epoch")
-                    .shape(MarkerShape::Triangle)
-                    .color(Color::cycle(1)),
-            );
-        }
-        if let Some((w, h)) = op.size()? {
-            fig = fig.size(w, h);
-        }
-        session.write_svg(file, &fig)
-    };
-    written
-}
-
-fn plot_family(session: &Session, f: &Family, file: &str, map: &Map) -> RhaiResult<String> {
-    use crate::plot::{Color, Figure2d, Grid, LineStyle, MarkerShape, Markers, Series};
-    let op = Options::new(map, &["title", "size", "mark"])?;
-    let days = f.model.tu() / DAY;
-    let default_title =
-        format!("{} {} family ({} members)", f.kind.name(), f.label(), f.members.len());
-    let title = op.string_or("title", &default_title)?;
-    let per: Vec<f64> = f.members.iter().map(|m| m.period * days).collect();
-    let cj: Vec<f64> = f.members.iter().map(|m| m.jacobi).collect();
-    let stable: Vec<usize> = (0..f.members.len()).filter(|&i| f.members[i].is_stable()).collect();
-    // |nu| spans orders of magnitude near the bifurcation: plot sign(nu) log10(1 + |nu|).
-    let squash = |v: f64| v.signum() * (1.0 + v.abs()).log10();
-    let nu = |k: usize| -> Vec<[f64; 2]> {
-        f.members.iter().zip(&per).map(|(m, p)| [*p, squash(m.stability[k].re)]).collect()
-    };
-    let mark = match op.get("mark") {
-        Some(v) => Some(
-            v.clone()
-                .try_cast::<Orbit>()
-                .ok_or_else(|| runtime_error("option `mark` must be an Orbit"))?,
-        ),
-        None => None,
-    };
-    let mut left = Figure2d::new("period vs Jacobi constant")
-        .x_label("Jacobi constant C")
-        .y_label("period [d]")
-        .series(
-            Series::new(cj.iter().zip(&per).map(|(c, p)| [*c, *p]))
-                .label("members")
-                .color(Color::cycle(0)),
-        );
-    let mut right = Figure2d::new("stability indices, sign(nu) log10(1 + |nu|)")
-        .x_label("period [d]")
-        .y_label("index (|nu| <= 1: center pair)")
-        .series(Series::new(nu(0)).label("nu1").color(Color::cycle(0)))
-        .series(Series::new(nu(1)).label("nu2").color(Color::cycle(1)))
-        .series(
-            Series::new([
-                [per.iter().cloned().fold(f64::INFINITY, f64::min), squash(1.0)],
-                [per.iter().cloned().fold(f64::NEG_INFINITY, f64::max), squash(1.0)],
-            ])
-            .label("|nu| = 1")
-            .color(Color::GRAY)
-            .style(LineStyle::Dotted),
-        )
-        .series(
-            Series::new([
-                [per.iter().cloned().fold(f64::INFINITY, f64::min), squash(-1.0)],
-                [per.iter().cloned().fold(f64::NEG_INFINITY, f64::max), squash(-1.0)],
-            ])
-            .color(Color::GRAY)
-            .style(LineStyle::Dotted),
-        );
-    if !stable.is_empty() {
-        left = left.markers(
-            Markers::new(stable.iter().map(|&i| [cj[i], per[i]]))
-                .label("stable")
-                .shape(MarkerShape::Dot)
-                .color(Color::cycle(2))
-                .size(3),
-        );
-        right = right.markers(
-            Markers::new(stable.iter().map(|&i| [per[i], 0.0]))
-                .label("stable")
-                .shape(MarkerShape::Dot)
-                .color(Color::cycle(2))
-                .size(3),
-        );
-    }
-    if let Some(o) = mark {
-        let o = &o.0;
-        left = left.markers(
-            Markers::new([[o.jacobi(), o.period_days()]])
-                .label("selected")
-                .shape(MarkerShape::Star)
-                .size(8),
-        );
-        right = right.vline(crate::plot::VLine::new(o.period_days()));
-    }
-    let mut grid = Grid::new(title, 1, 2).panel(left).panel(right);
-    if let Some((w, h)) = op.size()? {
-        grid = grid.size(w, h);
-    }
-    session.write_svg(file, &grid)
 }

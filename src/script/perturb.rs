@@ -1,6 +1,6 @@
 //! `chief.osculating(x0, #{...})`: modal constants as osculating states (B&S Eq. 29-33, 47-51;
-//! Fig. 10) as the script type `ConstantsHistory`, with `plot_constants(...)` (one panel per
-//! constant) and CSV export.
+//! Fig. 10) as the script type `ConstantsHistory`, with its statistics and CSV export (the
+//! figure is `plot_constants`, [`super::figures`]).
 //!
 //! The history is built from the `Kepler` chief rather than from a `Modes` value: the
 //! variation of parameters needs the chief the modes were built about (for A*(t), the true
@@ -9,7 +9,7 @@
 //! modes and chief cannot disagree. The constants are those of `chief.modes(kind)`.
 
 use super::checks::fmt_num;
-use super::convert::{constant_index, floats, vector, Vector};
+use super::convert::{constant_index, floats, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::kepler::KeplerChief;
 use super::modes::{six, ModalConstants};
@@ -24,7 +24,6 @@ use crate::astro::modes::kepler::SphericalModes;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::perturb::{history, ConstantsHistory, HistorySpec, Model};
 use crate::astro::{Result, Vec6};
-use crate::plot::{Color, Figure2d, Grid, LineStyle, Series, VLine};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
@@ -133,142 +132,11 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Histor
     Ok(History(Rc::new(h)))
 }
 
-const PLOT_KEYS: &[&str] = &["title", "grid", "changes", "labels", "size", "orbit_lines", "legend"];
-
-/// Names of the first colours of [`Color::cycle`], for the key in the title.
-const CYCLE_NAMES: [&str; 10] =
-    ["blue", "orange", "green", "red", "purple", "brown", "pink", "grey", "olive", "cyan"];
-
-/// B&S Fig. 10: one panel per constant, every history overlaid; time in reference orbits.
-fn plot_constants(
-    session: &Session,
-    histories: &[History],
-    file: &str,
-    map: &Map,
-) -> RhaiResult<String> {
-    let o = Options::new(map, PLOT_KEYS)?;
-    let first = histories.first().ok_or_else(|| runtime_error("no history to plot"))?.0.clone();
-    let (rows, cols) = match o.get("grid") {
-        None => (2, 3),
-        Some(v) => {
-            let g = vector(v, "option `grid`")?;
-            match g.as_slice() {
-                [r, c] if r * c == 6.0 && r.fract() == 0.0 && c.fract() == 0.0 && *r >= 1.0 => {
-                    (*r as usize, *c as usize)
-                }
-                _ => return Err(runtime_error("`grid` must be [2, 3], [3, 2], [1, 6] or [6, 1]")),
-            }
-        }
-    };
-    let changes = o.bool_or("changes", false)?;
-    let labels: Vec<String> = match o.get("labels") {
-        None => histories.iter().map(|h| h.0.label.clone()).collect(),
-        Some(v) => {
-            let arr = v
-                .clone()
-                .try_cast::<Array>()
-                .ok_or_else(|| runtime_error("`labels` must be an array of strings"))?;
-            if arr.len() != histories.len() {
-                return Err(runtime_error(format!(
-                    "{} labels for {} histories",
-                    arr.len(),
-                    histories.len()
-                )));
-            }
-            arr.into_iter().map(|l| l.to_string()).collect()
-        }
-    };
-    let title = o.string_or(
-        "title",
-        if changes { "Changes of the modal constants" } else { "Modal constants" },
-    )?;
-    // The key: in panel `legend` (1..6), or by default after the title (six legends
-    // would crowd the panels).
-    let legend_panel = o.count("legend", 0, 0..=6)?;
-    let title = if legend_panel == 0 && histories.len() > 1 {
-        let key: Vec<String> = labels
-            .iter()
-            .enumerate()
-            .map(|(k, l)| {
-                let style = if k == 0 { "solid" } else { "dashed" };
-                format!("{style} {}: {l}", CYCLE_NAMES[k % CYCLE_NAMES.len()])
-            })
-            .collect();
-        format!("{title} ({})", key.join("; "))
-    } else {
-        title
-    };
-    let mut grid = Grid::new(title, rows, cols);
-    if let Some((w, h)) = o.size()? {
-        grid = grid.size(w, h);
-    }
-    let span = first.times.last().map_or(1.0, |t| (t - first.t0) / first.period);
-    for i in 0..6 {
-        let sym = if changes { format!("Δc{}", i + 1) } else { format!("c{}", i + 1) };
-        let mut fig = Figure2d::new(format!("{sym}: {}", first.names[i]))
-            .x_label("t [orbits]")
-            .y_label(format!("{sym} [km]"))
-            .legend(legend_panel == i + 1);
-        for (k, h) in histories.iter().enumerate() {
-            let h = &h.0;
-            let c0 = h.constants.first().map_or(0.0, |c| c[i]);
-            let mut pts = Vec::with_capacity(h.len() + h.reinit.len());
-            for s in 0..h.len() {
-                if s > 0 && h.segment[s] != h.segment[s - 1] {
-                    pts.push([f64::NAN, f64::NAN]); // the basis changes: break the line
-                }
-                let v = h.constants[s][i] - if changes { c0 } else { 0.0 };
-                pts.push([(h.times[s] - first.t0) / first.period, v]);
-            }
-            let style = if k == 0 { LineStyle::Solid } else { LineStyle::Dashed };
-            fig = fig.series(
-                Series::new(pts).label(labels[k].clone()).style(style).color(Color::cycle(k)),
-            );
-        }
-        if o.bool_or("orbit_lines", true)? {
-            let whole = (span - 1e-9).floor().max(0.0) as usize;
-            fig = fig.vlines((1..=whole).map(|k| k as f64));
-        }
-        let mut reinit: Vec<f64> = histories.iter().flat_map(|h| h.0.reinit.clone()).collect();
-        reinit.sort_by(f64::total_cmp);
-        reinit.dedup();
-        for t in &reinit {
-            fig = fig.vline(
-                VLine::new((t - first.t0) / first.period)
-                    .style(LineStyle::Dashed)
-                    .color(Color::RED),
-            );
-        }
-        grid = grid.panel(fig);
-    }
-    session.write_svg(file, &grid)
-}
-
-fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
-    if let Some(h) = value.clone().try_cast::<History>() {
-        return Ok(vec![h]);
-    }
-    let arr = value.clone().try_cast::<Array>().ok_or_else(|| {
-        runtime_error(format!(
-            "expected a ConstantsHistory or an array of them, got {}",
-            value.type_name()
-        ))
-    })?;
-    arr.into_iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let t = v.type_name();
-            v.try_cast::<History>()
-                .ok_or_else(|| runtime_error(format!("item {i} is a {t}, not a ConstantsHistory")))
-        })
-        .collect()
-}
-
 fn wrap_c(h: &ConstantsHistory, c: Vec6) -> ModalConstants {
     ModalConstants { c, names: h.names, unit: "km" }
 }
 
-/// Register `osculating`, `ConstantsHistory` and `plot_constants`.
+/// Register `osculating` and `ConstantsHistory`.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     engine.register_type_with_name::<History>("ConstantsHistory");
     reg!(engine, "osculating", ["chief: Kepler", "x0: Vec", "options: map", "ConstantsHistory"],
@@ -472,24 +340,5 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["h: ConstantsHistory", "string"],
         "Readable summary.",
         |h: &mut History| { Ok(h.to_string()) }
-    );
-
-    reg!(engine, "plot_constants", ["histories: ConstantsHistory|array", "file: string", "options: map", "string"],
-        "B&S Fig. 10: one panel per modal constant (2 x 3 grid), each history overlaid, time in reference orbits; returns the SVG path.
-/// Options: title, grid ([2, 3] or [3, 2]), changes (plot c_i - c_i(t0)), labels (one per history), size [w, h], orbit_lines (true),
-///   legend (0: a key after the title, default; k = 1..6: a legend in panel k). Lines break at re-initialisations (red dashed).",
-        session, |histories: Dynamic, file: &str, options: Map| plot_constants(&session, &histories_of(&histories)?, file, &options));
-    reg!(
-        engine,
-        "plot_constants",
-        ["histories: ConstantsHistory|array", "file: string", "string"],
-        "B&S Fig. 10 with the default options.",
-        session,
-        |histories: Dynamic, file: &str| plot_constants(
-            &session,
-            &histories_of(&histories)?,
-            file,
-            &Map::new()
-        )
     );
 }
