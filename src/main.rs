@@ -70,11 +70,31 @@ fn settings(out: PathBuf, max_ops: Option<u64>) -> Settings {
     s
 }
 
+/// The one line printed for a panic outside the bindings.
+fn panic_line(payload: &dyn std::any::Any, at: Option<&std::panic::Location>) -> String {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string());
+    let at = at.map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+    format!(
+        "error: internal error: {what}{at} (this is a relmo bug; please report it; \
+         RELMO_DEBUG=1 shows a backtrace)"
+    )
+}
+
 fn main() -> ExitCode {
-    // Panics inside bindings are caught and reported as positioned internal errors; keep
-    // the default hook's backtrace noise out of the user's terminal unless asked for.
+    // A panic inside a binding is caught and reported as a positioned internal error: the
+    // hook stays quiet then. Anywhere else (a bug in the REPL or here) it prints one line
+    // naming the error instead of the default hook's backtrace noise, unless RELMO_DEBUG asks
+    // for that.
     if std::env::var_os("RELMO_DEBUG").is_none() {
-        std::panic::set_hook(Box::new(|_| {}));
+        std::panic::set_hook(Box::new(|info| {
+            if !relmo::script::errors::inside_guard() {
+                eprintln!("{}", panic_line(info.payload(), info.location()));
+            }
+        }));
     }
     let cli = Cli::parse();
     match cli.command {
@@ -150,5 +170,17 @@ fn main() -> ExitCode {
             print!("{}", relmo.doc(filter.as_deref()));
             ExitCode::SUCCESS
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_panic_outside_the_bindings_is_one_line_naming_it() {
+        let line = super::panic_line(&"index out of bounds", None);
+        assert!(line.starts_with("error: internal error: index out of bounds ("), "{line}");
+        assert!(!line.contains('\n'));
+        let owned = super::panic_line(&String::from("boom"), None);
+        assert!(owned.contains("internal error: boom"), "{owned}");
     }
 }

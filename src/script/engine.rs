@@ -39,6 +39,25 @@ pub struct Relmo {
     script_dir: Rc<RefCell<Option<PathBuf>>>,
     sources: Rc<RefCell<SourceMap>>,
     show_ast: AST,
+    /// Why the embedded prelude did not load (a build defect): every evaluation reports it.
+    prelude_error: Option<ScriptError>,
+}
+
+/// File name under which the prelude's errors are reported.
+const PRELUDE_FILE: &str = "stdlib/prelude.rhai";
+
+/// Compile and evaluate the prelude `text` into a module, or say where it is wrong.
+fn load_prelude(
+    engine: &Engine,
+    text: &str,
+    sources: &RefCell<SourceMap>,
+) -> Result<Module, ScriptError> {
+    sources.borrow_mut().insert(PRELUDE_FILE, text);
+    let ast = engine
+        .compile(text)
+        .map_err(|e| ScriptError::from_parse(PRELUDE_FILE, &e, &sources.borrow()))?;
+    Module::eval_ast_as_new(Scope::new(), &ast, engine)
+        .map_err(|e| ScriptError::from_eval(PRELUDE_FILE, &e, &sources.borrow()))
 }
 
 impl Relmo {
@@ -76,13 +95,15 @@ impl Relmo {
 
         // The prelude's functions are global: available without `import` everywhere.
         let prelude_src = STDLIB.iter().find(|(n, _)| *n == "prelude").map_or("", |(_, t)| t);
-        if let Ok(ast) = engine.compile(prelude_src) {
-            if let Ok(module) = Module::eval_ast_as_new(Scope::new(), &ast, &engine) {
+        let prelude_error = match load_prelude(&engine, prelude_src, &sources) {
+            Ok(module) => {
                 engine.register_global_module(module.into());
+                None
             }
-        }
+            Err(e) => Some(e),
+        };
         let show_ast = engine.compile("fn __relmo_show(x) { x.to_string() }").unwrap_or_default();
-        Relmo { engine, session, interrupt, script_dir, sources, show_ast }
+        Relmo { engine, session, interrupt, script_dir, sources, show_ast, prelude_error }
     }
 
     fn set_script(&self, label: &str, text: &str, dir: Option<PathBuf>) {
@@ -92,6 +113,9 @@ impl Relmo {
 
     /// Parse `text` as file `label`, or say where the syntax is wrong.
     pub fn compile(&self, label: &str, text: &str) -> Result<AST, ScriptError> {
+        if let Some(e) = &self.prelude_error {
+            return Err(e.clone());
+        }
         self.sources.borrow_mut().insert(label, text);
         let mut ast = self
             .engine
@@ -126,6 +150,9 @@ impl Relmo {
         scope: &mut Scope,
         ast: &AST,
     ) -> Result<Dynamic, ScriptError> {
+        if let Some(e) = &self.prelude_error {
+            return Err(e.clone());
+        }
         self.interrupt.store(false, Ordering::SeqCst);
         self.engine
             .eval_ast_with_scope::<Dynamic>(scope, ast)
@@ -309,4 +336,27 @@ fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
     chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
         && chars.all(|c| c.is_alphanumeric() || c == '_')
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_prelude_loads() {
+        let relmo = Relmo::new(Settings::default());
+        assert!(relmo.prelude_error.is_none(), "{:?}", relmo.prelude_error);
+        let v = relmo.eval("<t>", &mut Scope::new(), "linspace(0, 1, 3).len()").unwrap();
+        assert_eq!(v.as_int().unwrap(), 3);
+    }
+
+    #[test]
+    fn a_broken_prelude_is_reported_with_its_position() {
+        let engine = Engine::new();
+        let sources = RefCell::new(SourceMap::default());
+        let err = load_prelude(&engine, "fn ok() { 1 }\nfn broken( {", &sources).unwrap_err();
+        assert_eq!((err.file.as_str(), err.line), (PRELUDE_FILE, Some(2)), "{err}");
+        let err = load_prelude(&engine, "let x = 1;\nx.no_such_fn();", &sources).unwrap_err();
+        assert_eq!(err.line, Some(2), "{err}");
+    }
 }
