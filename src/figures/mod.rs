@@ -4,7 +4,7 @@
 //!
 //! | file | figure |
 //! |---|---|
-//! | [`orbit`] | one period of a periodic orbit with P2 and L1, L2 (B&S Fig. 14, 17; E&B Fig. 5, 9, 11) |
+//! | [`orbit`] | one period of an orbit with P2, L1, L2 (B&S Fig. 14, 17; E&B Fig. 5, 9, 11) |
 //! | [`family`] | a family: period vs Jacobi constant, stability indices vs period |
 //! | [`constants`] | modal constants c(t), one panel per constant (B&S Fig. 10) |
 //! | [`modes`] | paths of selected modes or weighted modes (B&S Fig. 2-3, 5-6) |

@@ -12,10 +12,10 @@ use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::options::{count, Options, POINTS};
 use super::periodic::Orbit;
 use super::session::Session;
-use crate::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem, Transfer};
+use crate::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::elements::geometric::{
-    Axis, ElementSet, GeometricElements, ModeChoice, Nonsingular,
+    self as geometric, Axis, GeometricElements, ModeChoice, Nonsingular,
 };
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::Vec6;
@@ -34,7 +34,7 @@ pub struct Geometric {
 /// The script type `ElementSet`: elements at one time, stored non-singular (so eps = 0 is
 /// representable); the geometric getters error at eps = 0.
 #[derive(Debug, Clone, Copy)]
-pub struct Elements {
+pub struct ElementSet {
     /// The non-singular elements.
     pub w: Nonsingular,
     /// Length unit, km.
@@ -45,9 +45,9 @@ pub struct Elements {
 
 /// The script type `Transfer`: a converged two-impulse transfer.
 #[derive(Debug, Clone)]
-pub struct TransferRef {
+pub struct Transfer {
     /// The transfer.
-    pub tr: Rc<Transfer>,
+    pub tr: Rc<shooting::Transfer>,
     /// Units of the system.
     pub model: Cr3bpModel,
 }
@@ -75,7 +75,7 @@ const NONSINGULAR_KEYS: [&str; 6] = ["h", "alpha", "beta", "hdot", "alphadot", "
 
 /// Elements from an `ElementSet` or a map of either set (missing entries are 0).
 fn elements_arg(value: &Dynamic, what: &str) -> RhaiResult<Nonsingular> {
-    if let Some(e) = value.clone().try_cast::<Elements>() {
+    if let Some(e) = value.clone().try_cast::<ElementSet>() {
         return Ok(e.w);
     }
     let Some(map) = value.clone().try_cast::<Map>() else {
@@ -101,15 +101,15 @@ fn elements_arg(value: &Dynamic, what: &str) -> RhaiResult<Nonsingular> {
     Ok(if non {
         Nonsingular::from_vector(&v)
     } else {
-        ElementSet::from_vector(&v).to_nonsingular()
+        geometric::ElementSet::from_vector(&v).to_nonsingular()
     })
 }
 
-fn elements_value(g: &Geometric, w: Nonsingular) -> Elements {
-    Elements { w, lu: g.model.lu(), tu: g.model.tu() }
+fn elements_value(g: &Geometric, w: Nonsingular) -> ElementSet {
+    ElementSet { w, lu: g.model.lu(), tu: g.model.tu() }
 }
 
-fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<Elements> {
+fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<ElementSet> {
     let q = state(x, "state")?;
     let t = number(t, "t")?;
     let w = g.ge.nonsingular(&q, t).script()?;
@@ -118,7 +118,7 @@ fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<
     Ok(elements_value(g, w))
 }
 
-fn nonsingular_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<Elements> {
+fn nonsingular_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<ElementSet> {
     let q = state(x, "state")?;
     let t = number(t, "t")?;
     Ok(elements_value(g, g.ge.nonsingular(&q, t).script()?))
@@ -150,7 +150,7 @@ fn describe_geometric(g: &Geometric) -> String {
     )
 }
 
-fn describe_elements(e: &Elements) -> String {
+fn describe_elements(e: &ElementSet) -> String {
     match e.w.to_elements() {
         Ok(el) => el.describe(e.lu, e.tu),
         Err(_) => e.w.describe(e.lu, e.tu),
@@ -203,7 +203,7 @@ const SHOOT_KEYS: [&str; 11] = [
     "rtol",
 ];
 
-fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<TransferRef> {
+fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<Transfer> {
     let o = Options::new(opts, &SHOOT_KEYS)?;
     let t0 = o.number_or("t0", 0.0)?;
     let tof = o.number("tof")?;
@@ -272,10 +272,10 @@ fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<TransferRef> {
         }
     };
     let tr = shooting::shoot(&g.ge, &p).script()?;
-    Ok(TransferRef { tr: Rc::new(tr), model: g.model })
+    Ok(Transfer { tr: Rc::new(tr), model: g.model })
 }
 
-fn describe_transfer(t: &TransferRef) -> String {
+fn describe_transfer(t: &Transfer) -> String {
     let mps = t.model.vu() * 1000.0;
     let burns: Vec<String> =
         t.tr.plan
@@ -295,42 +295,87 @@ fn describe_transfer(t: &TransferRef) -> String {
 /// Register `Geometric`, `ElementSet`, `Transfer` and the element functions on `Orbit`.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     engine.register_type_with_name::<Geometric>("Geometric");
-    engine.register_type_with_name::<Elements>("ElementSet");
-    engine.register_type_with_name::<TransferRef>("Transfer");
+    engine.register_type_with_name::<ElementSet>("ElementSet");
+    engine.register_type_with_name::<Transfer>("Transfer");
 
     // --- on Orbit ---
-    reg!(engine, "geometric", ["orbit: Orbit", "Geometric"],
-        "E&B geometric relative elements of the orbit (default mode: the only oscillatory mode, or the in-plane one when there are two).",
-        session, |o: &mut Orbit| geometric_of(&session, o, ModeChoice::Default));
-    reg!(engine, "geometric", ["orbit: Orbit", "options: map", "Geometric"],
-        "E&B geometric relative elements with options: #{ mode: \"in-plane\" | \"out-of-plane\" | \"default\" }.",
-        session, |o: &mut Orbit, opts: Map| geometric_opts(&session, o, &opts));
-    reg!(engine, "elements", ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
-        "E&B elements (h, eps, theta and rates, Eq. 43-51) of the LVLH relative state at t TU from the epoch (default mode). Error at eps = 0: use nonsingular_elements.",
-        session, |o: &mut Orbit, x: Dynamic, t: Dynamic| {
+    reg!(
+        engine,
+        "geometric",
+        ["orbit: Orbit", "Geometric"],
+        "E&B geometric relative elements of the orbit (default mode: the only oscillatory mode, \
+        or the in-plane one when there are two).",
+        session,
+        |o: &mut Orbit| geometric_of(&session, o, ModeChoice::Default)
+    );
+    reg!(
+        engine,
+        "geometric",
+        ["orbit: Orbit", "options: map", "Geometric"],
+        "E&B geometric relative elements with options: #{ mode: \"in-plane\" | \"out-of-plane\" \
+        | \"default\" }.",
+        session,
+        |o: &mut Orbit, opts: Map| geometric_opts(&session, o, &opts)
+    );
+    reg!(
+        engine,
+        "elements",
+        ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
+        "E&B elements (h, eps, theta and rates, Eq. 43-51) of the LVLH relative state at t TU \
+        from the epoch (default mode). Error at eps = 0: use nonsingular_elements.",
+        session,
+        |o: &mut Orbit, x: Dynamic, t: Dynamic| {
             geometric_elements_at(&geometric_of(&session, o, ModeChoice::Default)?, &x, &t)
-        });
-    reg!(engine, "nonsingular_elements", ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
-        "E&B non-singular elements (h, alpha, beta and rates, Eq. 43, 49) of the LVLH relative state at t (default mode).",
-        session, |o: &mut Orbit, x: Dynamic, t: Dynamic| {
+        }
+    );
+    reg!(
+        engine,
+        "nonsingular_elements",
+        ["orbit: Orbit", "state: Vec", "t: float", "ElementSet"],
+        "E&B non-singular elements (h, alpha, beta and rates, Eq. 43, 49) of the LVLH relative \
+        state at t (default mode).",
+        session,
+        |o: &mut Orbit, x: Dynamic, t: Dynamic| {
             nonsingular_at(&geometric_of(&session, o, ModeChoice::Default)?, &x, &t)
-        });
-    reg!(engine, "state_from_elements", ["orbit: Orbit", "elements: ElementSet", "t: float", "Vec"],
-        "LVLH relative state of elements (an ElementSet or #{ h, eps, theta, hdot, epsdot, thetadot } or #{ h, alpha, beta, ... }) at t (Eq. 34, 46; default mode).",
-        session, |o: &mut Orbit, el: Dynamic, t: Dynamic| {
+        }
+    );
+    reg!(
+        engine,
+        "state_from_elements",
+        ["orbit: Orbit", "elements: ElementSet", "t: float", "Vec"],
+        "LVLH relative state of elements (an ElementSet or #{ h, eps, theta, hdot, epsdot, \
+        thetadot } or #{ h, alpha, beta, ... }) at t (Eq. 34, 46; default mode).",
+        session,
+        |o: &mut Orbit, el: Dynamic, t: Dynamic| {
             state_at(&geometric_of(&session, o, ModeChoice::Default)?, &el, &t)
-        });
+        }
+    );
 
     // --- Geometric ---
-    reg!(engine, "elements", ["g: Geometric", "state: Vec", "t: float", "ElementSet"],
-        "Elements (h, eps, theta and rates) of the LVLH relative state at t (E&B Eq. 43-51). Error at eps = 0: use nonsingular_elements.",
-        |g: &mut Geometric, x: Dynamic, t: Dynamic| geometric_elements_at(g, &x, &t));
-    reg!(engine, "nonsingular_elements", ["g: Geometric", "state: Vec", "t: float", "ElementSet"],
-        "Non-singular elements (h, alpha, beta and rates) of the LVLH relative state at t (E&B Eq. 43, 49).",
-        |g: &mut Geometric, x: Dynamic, t: Dynamic| nonsingular_at(g, &x, &t));
-    reg!(engine, "state_from_elements", ["g: Geometric", "elements: ElementSet", "t: float", "Vec"],
-        "LVLH relative state of elements (ElementSet or map of either set) at t (E&B Eq. 34, 46 / 42, 47).",
-        |g: &mut Geometric, el: Dynamic, t: Dynamic| state_at(g, &el, &t));
+    reg!(
+        engine,
+        "elements",
+        ["g: Geometric", "state: Vec", "t: float", "ElementSet"],
+        "Elements (h, eps, theta and rates) of the LVLH relative state at t (E&B Eq. 43-51). \
+        Error at eps = 0: use nonsingular_elements.",
+        |g: &mut Geometric, x: Dynamic, t: Dynamic| geometric_elements_at(g, &x, &t)
+    );
+    reg!(
+        engine,
+        "nonsingular_elements",
+        ["g: Geometric", "state: Vec", "t: float", "ElementSet"],
+        "Non-singular elements (h, alpha, beta and rates) of the LVLH relative state at t (E&B \
+        Eq. 43, 49).",
+        |g: &mut Geometric, x: Dynamic, t: Dynamic| nonsingular_at(g, &x, &t)
+    );
+    reg!(
+        engine,
+        "state_from_elements",
+        ["g: Geometric", "elements: ElementSet", "t: float", "Vec"],
+        "LVLH relative state of elements (ElementSet or map of either set) at t (E&B Eq. 34, 46 \
+        / 42, 47).",
+        |g: &mut Geometric, el: Dynamic, t: Dynamic| state_at(g, &el, &t)
+    );
     reg!(
         engine,
         "eigenvector",
@@ -353,8 +398,12 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             Ok(Vector::from(&g.ge.target_at(number(&t, "t")?).script()?))
         }
     );
-    reg!(engine, "ellipse", ["g: Geometric", "eps: float", "t: float", "points: int", "array"],
-        "The first-order quasi-periodic relative ellipse of size eps at t (h = 0, theta over one turn, E&B Eq. 21/34): `points` LVLH positions (Vec of 3).",
+    reg!(
+        engine,
+        "ellipse",
+        ["g: Geometric", "eps: float", "t: float", "points: int", "array"],
+        "The first-order quasi-periodic relative ellipse of size eps at t (h = 0, theta over \
+        one turn, E&B Eq. 21/34): `points` LVLH positions (Vec of 3).",
         |g: &mut Geometric, eps: Dynamic, t: Dynamic, points: Dynamic| {
             let eps = number(&eps, "eps")?;
             let t = number(&t, "t")?;
@@ -363,17 +412,37 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             Ok((0..points)
                 .map(|k| {
                     let th = 2.0 * std::f64::consts::PI * k as f64 / (points - 1) as f64;
-                    let q = plane.state(&ElementSet { eps, theta: th, ..Default::default() });
+                    let q = plane.state(&geometric::ElementSet {
+                        eps,
+                        theta: th,
+                        ..Default::default()
+                    });
                     Dynamic::from(Vector::from_slice(&q.as_slice()[..3]))
                 })
                 .collect::<Array>())
-        });
-    reg!(engine, "natural", ["g: Geometric", "options: map", "map"],
-        "Natural motion from elements: #{ from: elements at t0, t0 (0), t1 or revs (1), points (1001), linear (false) } -> #{ t: [..], states: [Vec], elements: [ElementSet] } (nonlinear E&B Eq. 15-16, or Eq. 19 linearised).",
-        |g: &mut Geometric, opts: Map| natural(g, &opts));
-    reg!(engine, "shoot", ["g: Geometric", "options: map", "Transfer"],
-        "Two-impulse single shooting in elements (E&B Eq. 52-57): #{ t0 (0), tof, from: departure elements (default: the target), free: [\"hdot\", \"epsdot\", \"thetadot\"] or [\"hdot\", \"alphadot\", \"betadot\"], guess: [..], constraints: #{ h: 0, eps: .., epsdot: 0 } at arrival, tol (1e-11), max_iter (25), jacobian: \"fd\" | \"stm\", fd_step (1e-6), rtol (1e-12) }. The second burn puts the chaser on first-order quasi-periodic motion (zero element rates). Non-convergence is an error with the iteration history.",
-        |g: &mut Geometric, opts: Map| shoot(g, &opts));
+        }
+    );
+    reg!(
+        engine,
+        "natural",
+        ["g: Geometric", "options: map", "map"],
+        "Natural motion from elements: #{ from: elements at t0, t0 (0), t1 or revs (1), points \
+        (1001), linear (false) } -> #{ t: [..], states: [Vec], elements: [ElementSet] } \
+        (nonlinear E&B Eq. 15-16, or Eq. 19 linearised).",
+        |g: &mut Geometric, opts: Map| natural(g, &opts)
+    );
+    reg!(
+        engine,
+        "shoot",
+        ["g: Geometric", "options: map", "Transfer"],
+        "Two-impulse single shooting in elements (E&B Eq. 52-57): #{ t0 (0), tof, from: \
+        departure elements (default: the target), free: [\"hdot\", \"epsdot\", \"thetadot\"] or \
+        [\"hdot\", \"alphadot\", \"betadot\"], guess: [..], constraints: #{ h: 0, eps: .., \
+        epsdot: 0 } at arrival, tol (1e-11), max_iter (25), jacobian: \"fd\" | \"stm\", fd_step \
+        (1e-6), rtol (1e-12) }. The second burn puts the chaser on first-order quasi-periodic \
+        motion (zero element rates). Non-convergence is an error with the iteration history.",
+        |g: &mut Geometric, opts: Map| shoot(g, &opts)
+    );
     getter!(
         engine,
         "Geometric",
@@ -434,17 +503,25 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 .collect::<Array>())
         }
     );
-    getter!(engine, "Geometric", "sign_checks", "map", "The two sign checks (after E&B Eq. 31): #{ n_dot_oh, conjugated, normal_axis, a_dot_otheta, negated, axis } (axis: which LVLH axis decided, see the docs).", |g: &mut Geometric| {
-        let c = g.ge.sign_checks();
-        let mut m = Map::new();
-        m.insert("n_dot_oh".into(), Dynamic::from_float(c.normal_dot_cross_track));
-        m.insert("conjugated".into(), Dynamic::from_bool(c.conjugated));
-        m.insert("normal_axis".into(), Dynamic::from(axis_name(c.normal_axis).to_string()));
-        m.insert("a_dot_otheta".into(), Dynamic::from_float(c.axis_dot_along_track));
-        m.insert("negated".into(), Dynamic::from_bool(c.negated));
-        m.insert("axis".into(), Dynamic::from(axis_name(c.semi_major_axis).to_string()));
-        Ok(m)
-    });
+    getter!(
+        engine,
+        "Geometric",
+        "sign_checks",
+        "map",
+        "The two sign checks (after E&B Eq. 31): #{ n_dot_oh, conjugated, normal_axis, \
+        a_dot_otheta, negated, axis } (axis: which LVLH axis decided, see the docs).",
+        |g: &mut Geometric| {
+            let c = g.ge.sign_checks();
+            let mut m = Map::new();
+            m.insert("n_dot_oh".into(), Dynamic::from_float(c.normal_dot_cross_track));
+            m.insert("conjugated".into(), Dynamic::from_bool(c.conjugated));
+            m.insert("normal_axis".into(), Dynamic::from(axis_name(c.normal_axis).to_string()));
+            m.insert("a_dot_otheta".into(), Dynamic::from_float(c.axis_dot_along_track));
+            m.insert("negated".into(), Dynamic::from_bool(c.negated));
+            m.insert("axis".into(), Dynamic::from(axis_name(c.semi_major_axis).to_string()));
+            Ok(m)
+        }
+    );
     reg!(
         engine,
         "monodromy",
@@ -454,14 +531,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     );
     reg!(
         engine,
-        "to_string",
-        ["g: Geometric", "string"],
-        "Readable summary.",
-        |g: &mut Geometric| { Ok(describe_geometric(g)) }
-    );
-    reg!(
-        engine,
-        "to_debug",
+        to_string,
         ["g: Geometric", "string"],
         "Readable summary.",
         |g: &mut Geometric| { Ok(describe_geometric(g)) }
@@ -470,7 +540,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     // --- ElementSet ---
     macro_rules! el_getter {
         ($name:literal, $doc:literal, |$e:ident| $body:expr) => {
-            getter!(engine, "ElementSet", $name, "float", $doc, |$e: &mut Elements| $body);
+            getter!(engine, "ElementSet", $name, "float", $doc, |$e: &mut ElementSet| $body);
         };
     }
     el_getter!("h", "Distance from the center plane, LU.", |e| Ok(e.w.h));
@@ -504,7 +574,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "to_map",
         ["el: ElementSet", "map"],
         "#{ h, eps, theta, hdot, epsdot, thetadot } (or the non-singular keys at eps = 0).",
-        |e: &mut Elements| {
+        |e: &mut ElementSet| {
             let mut m = Map::new();
             match e.w.to_elements() {
                 Ok(el) => {
@@ -523,17 +593,10 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     );
     reg!(
         engine,
-        "to_string",
+        to_string,
         ["el: ElementSet", "string"],
         "Elements in km, rad, m/s, rad/s.",
-        |e: &mut Elements| { Ok(describe_elements(e)) }
-    );
-    reg!(
-        engine,
-        "to_debug",
-        ["el: ElementSet", "string"],
-        "Elements in km, rad, m/s, rad/s.",
-        |e: &mut Elements| { Ok(describe_elements(e)) }
+        |e: &mut ElementSet| { Ok(describe_elements(e)) }
     );
 
     // --- Transfer ---
@@ -542,19 +605,21 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "Transfer",
         "burns",
         "array",
-        "The two impulses, as in a ManeuverPlan: [#{ t (TU), dv: Vec (LVLH, LU/TU), dv_norm (LU/TU), dv_mps (m/s), dc: change of the non-singular elements }].",
-        |t: &mut TransferRef| {
+        "The two impulses, as in a ManeuverPlan: [#{ t (TU), dv: Vec (LVLH, LU/TU), dv_norm \
+        (LU/TU), dv_mps (m/s), dc: change of the non-singular elements }].",
+        |t: &mut Transfer| {
             let mps = t.model.vu() * 1000.0;
             Ok(t.tr
-                .plan.burns
+                .plan
+                .burns
                 .iter()
                 .map(|b| {
                     let mut m = Map::new();
                     m.insert("t".into(), Dynamic::from_float(b.t));
                     m.insert("dv".into(), Dynamic::from(Vector::from(&b.dv)));
                     m.insert("dv_norm".into(), Dynamic::from_float(b.dv.norm()));
-                m.insert("dv_mps".into(), Dynamic::from_float(b.dv.norm() * mps));
-                m.insert("dc".into(), Dynamic::from(Vector::from(&b.dc)));
+                    m.insert("dv_mps".into(), Dynamic::from_float(b.dv.norm() * mps));
+                    m.insert("dc".into(), Dynamic::from(Vector::from(&b.dc)));
                     Dynamic::from_map(m)
                 })
                 .collect::<Array>())
@@ -566,7 +631,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "total_dv",
         "float",
         "Sum of the burn magnitudes, LU/TU.",
-        |t: &mut TransferRef| { Ok(t.tr.total_dv) }
+        |t: &mut Transfer| { Ok(t.tr.total_dv) }
     );
     getter!(
         engine,
@@ -574,7 +639,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "total_dv_mps",
         "float",
         "Sum of the burn magnitudes, m/s.",
-        |t: &mut TransferRef| { Ok(t.tr.total_dv * t.model.vu() * 1000.0) }
+        |t: &mut Transfer| { Ok(t.tr.total_dv * t.model.vu() * 1000.0) }
     );
     getter!(
         engine,
@@ -582,7 +647,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "iterations",
         "int",
         "Newton updates applied.",
-        |t: &mut TransferRef| { Ok(t.tr.iterations as INT) }
+        |t: &mut Transfer| { Ok(t.tr.iterations as INT) }
     );
     getter!(
         engine,
@@ -590,7 +655,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "history",
         "array",
         "Every iterate: [#{ free: [..], constraints: [..], norm }], the guess first.",
-        |t: &mut TransferRef| {
+        |t: &mut Transfer| {
             Ok(t.tr
                 .history
                 .iter()
@@ -613,7 +678,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "free",
         "array",
         "The converged free variables.",
-        |t: &mut TransferRef| { Ok(floats(t.tr.free.iter().copied())) }
+        |t: &mut Transfer| { Ok(floats(t.tr.free.iter().copied())) }
     );
     getter!(
         engine,
@@ -621,7 +686,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "departure_state",
         "Vec",
         "LVLH state after the first burn.",
-        |t: &mut TransferRef| { Ok(Vector::from(&t.tr.departure_state)) }
+        |t: &mut Transfer| { Ok(Vector::from(&t.tr.departure_state)) }
     );
     getter!(
         engine,
@@ -629,7 +694,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "arrival_state",
         "Vec",
         "LVLH state at arrival, before the second burn.",
-        |t: &mut TransferRef| { Ok(Vector::from(&t.tr.arrival_state)) }
+        |t: &mut Transfer| { Ok(Vector::from(&t.tr.arrival_state)) }
     );
     getter!(
         engine,
@@ -637,12 +702,12 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "final_state",
         "Vec",
         "LVLH state after the second burn.",
-        |t: &mut TransferRef| { Ok(Vector::from(&t.tr.final_state)) }
+        |t: &mut Transfer| { Ok(Vector::from(&t.tr.final_state)) }
     );
-    getter!(engine, "Transfer", "t0", "float", "Departure time, TU.", |t: &mut TransferRef| {
+    getter!(engine, "Transfer", "t0", "float", "Departure time, TU.", |t: &mut Transfer| {
         Ok(t.tr.plan.burns[0].t)
     });
-    getter!(engine, "Transfer", "t1", "float", "Arrival time, TU.", |t: &mut TransferRef| {
+    getter!(engine, "Transfer", "t1", "float", "Arrival time, TU.", |t: &mut Transfer| {
         Ok(t.tr.plan.burns[t.tr.plan.burns.len() - 1].t)
     });
     reg!(
@@ -650,7 +715,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "trajectory",
         ["transfer: Transfer", "points: int", "array"],
         "LVLH relative states at `points` evenly spaced times of the transfer arc.",
-        |t: &mut TransferRef, points: Dynamic| {
+        |t: &mut Transfer, points: Dynamic| {
             let points = count(&points, "points", POINTS)?;
             let sol = &t.tr.trajectory;
             let (t0, t1) = (sol.solution.t0(), sol.solution.t1());
@@ -664,16 +729,9 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     );
     reg!(
         engine,
-        "to_string",
+        to_string,
         ["transfer: Transfer", "string"],
         "Readable summary.",
-        |t: &mut TransferRef| { Ok(describe_transfer(t)) }
-    );
-    reg!(
-        engine,
-        "to_debug",
-        ["transfer: Transfer", "string"],
-        "Readable summary.",
-        |t: &mut TransferRef| { Ok(describe_transfer(t)) }
+        |t: &mut Transfer| { Ok(describe_transfer(t)) }
     );
 }

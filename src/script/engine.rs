@@ -311,8 +311,12 @@ fn register_errors(engine: &mut Engine) {
 
 fn register_checks(engine: &mut Engine, session: &Rc<Session>) {
     let s = session.clone();
-    reg!(engine, "check", ["label: string", "value: float", "expected: float", "tol: float", "bool"],
-        "Record a paper check: passes when |value - expected| <= tol. `relmo run` prints the table and exits 1 if any fails.",
+    reg!(
+        engine,
+        "check",
+        ["label: string", "value: float", "expected: float", "tol: float", "bool"],
+        "Record a paper check: passes when |value - expected| <= tol. `relmo run` prints the \
+        table and exits 1 if any fails.",
         |label: &str, value: Dynamic, expected: Dynamic, tol: Dynamic| {
             let value = number(&value, "value")?;
             let expected = finite(&expected, "expected")?;
@@ -325,7 +329,8 @@ fn register_checks(engine: &mut Engine, session: &Rc<Session>) {
             let ok = row.ok();
             s.record_check(row);
             Ok(ok)
-        });
+        }
+    );
     let s = session.clone();
     reg!(engine, "checks_table", ["string"], "The table of the checks recorded so far.", || {
         Ok(checks::table(&s.checks()))

@@ -7,8 +7,8 @@ use super::convert::{mode_number, vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::{six, Modes};
 use super::options::{Options, POINTS};
-use super::periodic::{FamilyRef, Orbit};
-use super::perturb::History;
+use super::periodic::{Family, Orbit};
+use super::perturb::ConstantsHistory;
 use super::session::Session;
 use crate::figures::constants::{constants, ConstantsFigure};
 use crate::figures::family::{family, FamilyFigure};
@@ -71,7 +71,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["family: Family", "file: string", "options: map", "string"],
         PLOT_FAMILY_DOC,
         session,
-        |f: &mut FamilyRef, file: &str, options: Map| plot_family(&session, f, file, &options)
+        |f: &mut Family, file: &str, options: Map| plot_family(&session, f, file, &options)
     );
     reg!(
         engine,
@@ -79,7 +79,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["family: Family", "file: string", "string"],
         "Plot a family with the default options (see the three-argument form).",
         session,
-        |f: &mut FamilyRef, file: &str| plot_family(&session, f, file, &Map::new())
+        |f: &mut Family, file: &str| plot_family(&session, f, file, &Map::new())
     );
     reg!(
         engine,
@@ -140,7 +140,7 @@ fn plot_orbit(session: &Session, o: &Orbit, file: &str, map: &Map) -> RhaiResult
     session.write_svg(file, &orbit(&o.0, &opts).script()?)
 }
 
-fn plot_family(session: &Session, f: &FamilyRef, file: &str, map: &Map) -> RhaiResult<String> {
+fn plot_family(session: &Session, f: &Family, file: &str, map: &Map) -> RhaiResult<String> {
     let op = Options::new(map, &["title", "size", "mark"])?;
     let mark = match op.get("mark") {
         Some(v) => Some(
@@ -159,8 +159,8 @@ fn plot_family(session: &Session, f: &FamilyRef, file: &str, map: &Map) -> RhaiR
 }
 
 /// One history or an array of them.
-fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
-    if let Some(h) = value.clone().try_cast::<History>() {
+fn histories_of(value: &Dynamic) -> RhaiResult<Vec<ConstantsHistory>> {
+    if let Some(h) = value.clone().try_cast::<ConstantsHistory>() {
         return Ok(vec![h]);
     }
     let arr = value.clone().try_cast::<Array>().ok_or_else(|| {
@@ -173,7 +173,7 @@ fn histories_of(value: &Dynamic) -> RhaiResult<Vec<History>> {
         .enumerate()
         .map(|(i, v)| {
             let t = v.type_name();
-            v.try_cast::<History>()
+            v.try_cast::<ConstantsHistory>()
                 .ok_or_else(|| runtime_error(format!("item {i} is a {t}, not a ConstantsHistory")))
         })
         .collect()

@@ -115,8 +115,10 @@ pub fn chief_modes(
         "spherical" => {
             if el.e == 0.0 {
                 return Err(runtime_error(
-                        "modes(\"spherical\"): the chief is circular (e = 0), where the spherical modes are singular (B&S Eq. 23 needs e sin f0 != 0); use modes(\"cw\"), or modes(\"spherical\", #{ epsilon: 1e-6 }) for a nearby eccentric chief",
-                    ));
+                    "modes(\"spherical\"): the chief is circular (e = 0), where the spherical \
+                     modes are singular (B&S Eq. 23 needs e sin f0 != 0); use modes(\"cw\"), or \
+                     modes(\"spherical\", #{ epsilon: 1e-6 }) for a nearby eccentric chief",
+                ));
             }
             let m = SphericalModes::new(&el, mu, 0.0).script()?;
             (wrap(m, normalize), "spherical Keplerian modes")
@@ -128,9 +130,11 @@ pub fn chief_modes(
         "cw" => {
             if el.e > CW_MAX_ECCENTRICITY {
                 return Err(runtime_error(format!(
-                        "modes(\"cw\"): the CW modes need a circular chief (e <= {CW_MAX_ECCENTRICITY}), got e = {}; use modes(\"spherical\") or modes(\"cartesian\")",
-                        el.e
-                    )));
+                    "modes(\"cw\"): the CW modes need a circular chief \
+                     (e <= {CW_MAX_ECCENTRICITY}), got e = {}; use modes(\"spherical\") or \
+                     modes(\"cartesian\")",
+                    el.e
+                )));
             }
             let m = CwModes::new(el.mean_motion(mu), 0.0).script()?;
             (wrap(m, normalize), "CW modes")
@@ -165,8 +169,13 @@ fn modes_with(chief: &KeplerChief, kind: &str, map: &Map) -> RhaiResult<Modes> {
 /// Register `kepler(...)` and the `Kepler` type.
 pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     engine.register_type_with_name::<KeplerChief>("Kepler");
-    reg!(engine, "kepler", ["elements: map", "Kepler"],
-        "A chief orbit from elements: `kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion.",
+    reg!(
+        engine,
+        "kepler",
+        ["elements: map", "Kepler"],
+        "A chief orbit from elements: `kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: \
+        deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \
+        \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion.",
         |map: Map| {
             let o = Options::new(&map, &["a", "e", "i", "raan", "argp", "f", "body", "j2"])?;
             let name = o.string_or("body", "earth")?;
@@ -184,7 +193,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
             )
             .script()?;
             Ok(KeplerChief { elements, body, j2: o.bool_or("j2", false)? })
-        });
+        }
+    );
     getter!(
         engine,
         "Kepler",
@@ -267,36 +277,74 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
             c.state_at(number(&t, "t")?).script().map(Vector::from)
         }
     );
-    reg!(engine, "deputy", ["chief: Kepler", "delta: map", "Vec"],
-        "Exact (nonlinear) LVLH state [km, km/s] of a deputy whose elements differ by `#{ da, de, di, draan, dargp, df }` (df: true anomaly), at the epoch.",
+    reg!(
+        engine,
+        "deputy",
+        ["chief: Kepler", "delta: map", "Vec"],
+        "Exact (nonlinear) LVLH state [km, km/s] of a deputy whose elements differ by `#{ da, \
+        de, di, draan, dargp, df }` (df: true anomaly), at the epoch.",
         |c: &mut KeplerChief, delta: Map| {
             let d = delta_from(&delta)?;
             deputy_lvlh_at_epoch(c.model().as_ref(), &c.elements, &d).script().map(Vector::from)
-        });
-    reg!(engine, "deputy", ["chief: Kepler", "delta: map", "t: float", "Vec"],
-        "Exact LVLH state of the deputy t seconds after the epoch, both orbits propagated (two-body or J2).",
+        }
+    );
+    reg!(
+        engine,
+        "deputy",
+        ["chief: Kepler", "delta: map", "t: float", "Vec"],
+        "Exact LVLH state of the deputy t seconds after the epoch, both orbits propagated \
+        (two-body or J2).",
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
             let t = number(&t, "t")?;
             c.truth(&d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(Vector::from)
-        });
-    reg!(engine, "stm", ["chief: Kepler", "t0: float", "t: float", "Mat"],
-        "The LVLH linear state transition matrix Phi(t, t0) of relative motion about this chief (with J2 if the chief has it).",
+        }
+    );
+    reg!(
+        engine,
+        "stm",
+        ["chief: Kepler", "t0: float", "t: float", "Mat"],
+        "The LVLH linear state transition matrix Phi(t, t0) of relative motion about this chief \
+        (with J2 if the chief has it).",
         |c: &mut KeplerChief, t0: Dynamic, t: Dynamic| {
             let (t0, t) = (number(&t0, "t0")?, number(&t, "t")?);
             let chief0 = c.state_at(t0).script()?;
-            let stm = propagate_lvlh_stm(c.model().as_ref(), t0, &chief0, t, &IntegrationOptions::default()).script()?;
+            let stm = propagate_lvlh_stm(
+                c.model().as_ref(),
+                t0,
+                &chief0,
+                t,
+                &IntegrationOptions::default(),
+            )
+            .script()?;
             Ok(Matrix::from(&stm.final_stm()))
-        });
-    reg!(engine, "modes", ["chief: Kepler", "Modes"],
-        "The chief's modes, normalised (B&S Eq. 26): spherical Keplerian modes (Eq. 17-25), or CW modes (Eq. 15) for e = 0.",
-        |c: &mut KeplerChief| chief_modes(c, "auto", true, None));
-    reg!(engine, "modes", ["chief: Kepler", "kind: string", "Modes"],
-        "The chief's modes of one family: \"spherical\" (B&S Eq. 17-25), \"cartesian\" (Fig. 5) or \"cw\" (Eq. 15), normalised (Eq. 26).",
-        |c: &mut KeplerChief, kind: &str| chief_modes(c, kind, true, None));
-    reg!(engine, "modes", ["chief: Kepler", "kind: string", "options: map", "Modes"],
-        "Modes with options: `normalize: false` for the unnormalised modes; `epsilon: 1e-6` replaces a singular chief (e sin f0 = 0, or e = 0) by the paper's nearby chief (|e sin f0| = epsilon, theta0 kept).",
-        |c: &mut KeplerChief, kind: &str, options: Map| modes_with(c, kind, &options));
+        }
+    );
+    reg!(
+        engine,
+        "modes",
+        ["chief: Kepler", "Modes"],
+        "The chief's modes, normalised (B&S Eq. 26): spherical Keplerian modes (Eq. 17-25), or \
+        CW modes (Eq. 15) for e = 0.",
+        |c: &mut KeplerChief| chief_modes(c, "auto", true, None)
+    );
+    reg!(
+        engine,
+        "modes",
+        ["chief: Kepler", "kind: string", "Modes"],
+        "The chief's modes of one family: \"spherical\" (B&S Eq. 17-25), \"cartesian\" (Fig. 5) \
+        or \"cw\" (Eq. 15), normalised (Eq. 26).",
+        |c: &mut KeplerChief, kind: &str| chief_modes(c, kind, true, None)
+    );
+    reg!(
+        engine,
+        "modes",
+        ["chief: Kepler", "kind: string", "options: map", "Modes"],
+        "Modes with options: `normalize: false` for the unnormalised modes; `epsilon: 1e-6` \
+        replaces a singular chief (e sin f0 = 0, or e = 0) by the paper's nearby chief (|e sin \
+        f0| = epsilon, theta0 kept).",
+        |c: &mut KeplerChief, kind: &str, options: Map| modes_with(c, kind, &options)
+    );
     reg!(
         engine,
         to_string,
@@ -309,7 +357,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
 fn describe(c: &KeplerChief) -> String {
     let el = &c.elements;
     format!(
-        "Kepler chief about {}{}: a = {} km, e = {}, i = {} deg, raan = {} deg, argp = {} deg, f = {} deg; period = {} s",
+        "Kepler chief about {}{}: a = {} km, e = {}, i = {} deg, raan = {} deg, argp = {} deg, \
+         f = {} deg; period = {} s",
         c.body.name,
         if c.j2 { " with J2" } else { "" },
         fmt_num(el.a),

@@ -1,26 +1,37 @@
 //! The rhai binding: one engine builder ([`engine`]), one file per exposed type, the stdlib
-//! resolver. Every domain error reaches the user as a positioned script error.
+//! resolver. Every binding is registered the same way (`reg!`, `getter!`, `op!`): its
+//! errors name the function, a panic becomes a positioned internal error, and the typed core
+//! error travels with the script error ([`errors`]).
 //!
 //! | file | what it binds |
 //! |---|---|
 //! | [`engine`] | the builder, sandbox limits, running files and snippets, `relmo doc` |
-//! | [`session`] | state shared by the bindings: output files, checks, caches (`:clear`) |
-//! | [`errors`] | `file:line:col` messages with the source line and a caret; panic guard |
-//! | [`convert`] | `Vec`/`Mat` values and the argument readers (numbers, vectors, states, indices) |
-//! | [`options`] | option maps: counts, pixels, sizes, one meaning each |
+//! | [`session`] | state the bindings share: output files, checks, caches (`:clear`) |
+//! | [`errors`] | typed failures, the panic guard, `file:line:col` messages with a caret |
+//! | [`convert`] | `Vec`/`Mat` values; readers of numbers, vectors, states, indices |
+//! | [`options`] | option maps: numbers, counts, pixels, sizes, one meaning each |
 //! | [`vecmat`] | the functions and operators of `Vec` and `Mat` |
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
-//! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`, `lqr`; `ManeuverPlan`, `LqrResult` |
-//! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, Floquet `orbit.modes()` |
+//! | [`plan`] | `plan_impulsive`, `two_burn(_scan)`, `lqr`: `ManeuverPlan`, `LqrResult` |
+//! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, `orbit.modes()` |
 //! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51), CSV |
-//! | [`plot`] | `plot(#{...})`: general SVG figures through `crate::plot` |
-//! | [`elements`] | E&B geometric elements: `orbit.geometric()`, `orbit.elements(x, t)`, `ElementSet`, `g.natural`, `g.shoot` -> `Transfer` |
-//! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes`: the recipes of [`crate::figures`] |
+//! | [`elements`] | E&B elements: `Geometric`, `ElementSet`, `g.natural`, `g.shoot` -> `Transfer` |
+//! | [`plot`] | `plot(#{...})`: general SVG figures through [`crate::plot`] |
+//! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes` |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
+//!
+//! **Script types.** A value a script holds is a Rust type with the name scripts see:
+//! `Orbit`, `Family`, `Geometric`, `ElementSet`, `Transfer`, `ManeuverPlan`, `LqrResult`,
+//! `ConstantsHistory`, `Modes`, `ModalConstants`. It is a newtype around an `Rc` of the core
+//! value when that is all it needs (`Orbit`, `Family`, `ConstantsHistory`), or a struct of the
+//! core value and what the binding adds (units, the modes a plan was made with). A core type of
+//! the same name is written with its module (`families::Family`, `shooting::Transfer`). Core
+//! values that need nothing more are registered as they are (`Cr3bp` is `Cr3bpModel`).
+//! `Vec` and `Mat` are `Vector` and `Matrix`, since std has the short names.
 
 /// Register a documented function: name, parameter info (`"x: float"`, ..., return type
 /// last), a doc text (a literal or a `const`; one line per doc line), optionally the session

@@ -139,7 +139,8 @@ fn sampled(m: &Modes, c: &Vec6, options: &Map) -> RhaiResult<Map> {
 }
 
 const TRAJECTORY_DOC: &str = "x(t) = Psi(t) c sampled over `orbits` periods from the epoch \
-    (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot, ready for `plot`.";
+    (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot, ready for \
+    `plot`.";
 
 const MODE_TRAJECTORY_DOC: &str = "Mode k (1..6) sampled over `orbits` periods \
     (`#{ orbits: 1, points: 400 }`): a map of arrays t, x, y, z, xdot, ydot, zdot.";

@@ -49,7 +49,7 @@ impl<'a> Options<'a> {
         Self::within(map, "", known)
     }
 
-    /// Read a nested map (`context` names it: "series[2]"), allowing only `known` keys.
+    /// Read a nested map (`context` names it: `"series[2]"`), allowing only `known` keys.
     pub fn within(map: &'a Map, context: &str, known: &[&str]) -> RhaiResult<Self> {
         let o = Options { map, context: context.to_string() };
         for key in map.keys() {

@@ -15,7 +15,7 @@ use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::modes::floquet::{FloquetModes, FloquetOptions};
 use crate::astro::modes::Normalized;
 use crate::astro::periodic::corrector::CorrectorOptions;
-use crate::astro::periodic::families::{Branch, Family, FamilyOptions, Selector};
+use crate::astro::periodic::families::{self, Branch, FamilyOptions, Selector};
 use crate::astro::periodic::{OrbitKind, PeriodicOrbit};
 use crate::figures::orbit::name as orbit_name;
 use rhai::{Array, Dynamic, Engine, Map, INT};
@@ -29,7 +29,7 @@ pub struct Orbit(pub Rc<PeriodicOrbit>);
 
 /// The script type `Family`.
 #[derive(Debug, Clone)]
-pub struct FamilyRef(pub Rc<Family>);
+pub struct Family(pub Rc<families::Family>);
 
 /// Build (or fetch from the session's cache) a family, with a progress bar on a terminal when
 /// the build takes more than a second.
@@ -39,7 +39,7 @@ pub fn family(
     kind: OrbitKind,
     l: usize,
     branch: Branch,
-) -> RhaiResult<Rc<Family>> {
+) -> RhaiResult<Rc<families::Family>> {
     let south = branch == Branch::South;
     let key = (model.mu().to_bits(), model.lu().to_bits(), model.tu().to_bits(), kind, l, south);
     session.family(key, || {
@@ -51,7 +51,7 @@ pub fn family(
     })
 }
 
-fn build_family(model: &Cr3bpModel, kind: OrbitKind, l: usize) -> RhaiResult<Rc<Family>> {
+fn build_family(model: &Cr3bpModel, kind: OrbitKind, l: usize) -> RhaiResult<Rc<families::Family>> {
     let opts = FamilyOptions::default();
     let start = Instant::now();
     let bar = indicatif::ProgressBar::hidden();
@@ -68,9 +68,9 @@ fn build_family(model: &Cr3bpModel, kind: OrbitKind, l: usize) -> RhaiResult<Rc<
         bar.set_position(n as u64);
     };
     let f = match kind {
-        OrbitKind::Halo => Family::halo(*model, l, Branch::North, &opts, &mut progress),
-        OrbitKind::Lyapunov => Family::lyapunov(*model, l, &opts, &mut progress),
-        OrbitKind::Dro => Family::dro(*model, &opts, &mut progress),
+        OrbitKind::Halo => families::Family::halo(*model, l, Branch::North, &opts, &mut progress),
+        OrbitKind::Lyapunov => families::Family::lyapunov(*model, l, &opts, &mut progress),
+        OrbitKind::Dro => families::Family::dro(*model, &opts, &mut progress),
         OrbitKind::Custom => return Err(runtime_error("no family of custom orbits")),
     }
     .script()?;
@@ -151,9 +151,12 @@ fn selector(o: &Options, model: &Cr3bpModel) -> RhaiResult<Selector> {
     match found.len() {
         1 => Ok(found[0]),
         0 => Err(runtime_error(
-            "pick a member with one of: period (s, e.g. days(9.504)), period_tu, jacobi, amplitude (km), amplitude_lu, frequency (rad/TU)",
+            "pick a member with one of: period (s, e.g. days(9.504)), period_tu, jacobi, \
+             amplitude (km), amplitude_lu, frequency (rad/TU)",
         )),
-        _ => Err(runtime_error("give only one of period, period_tu, jacobi, amplitude, amplitude_lu, frequency")),
+        _ => Err(runtime_error(
+            "give only one of period, period_tu, jacobi, amplitude, amplitude_lu, frequency",
+        )),
     }
 }
 
@@ -169,7 +172,7 @@ fn member(session: &Session, model: &Cr3bpModel, kind: OrbitKind, opts: &Map) ->
     select(&fam, &sel, near)
 }
 
-fn select(fam: &Family, sel: &Selector, near: Option<f64>) -> RhaiResult<Orbit> {
+fn select(fam: &families::Family, sel: &Selector, near: Option<f64>) -> RhaiResult<Orbit> {
     fam.select(sel, near).script().map(|o| Orbit(Rc::new(o)))
 }
 
@@ -211,35 +214,65 @@ fn complex_map(re: f64, im: f64) -> Dynamic {
 /// Register `Orbit`, `Family` and the periodic-orbit functions of `Cr3bp`.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     engine.register_type_with_name::<Orbit>("Orbit");
-    engine.register_type_with_name::<FamilyRef>("Family");
-    type System = Cr3bpModel;
+    engine.register_type_with_name::<Family>("Family");
 
-    reg!(engine, "halo", ["system: Cr3bp", "options: map", "Orbit"],
-        "Halo orbit (L1/L2, north/south, through the NRHO range): #{ l: 2, branch: \"north\", period: days(9.504) } or period_tu, jacobi, amplitude (km, max |z|), amplitude_lu, frequency (rad/TU, with frequency_index 1..); near: a period (s) to choose among several matches.",
-        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Halo, &opts) });
-    reg!(engine, "dro", ["system: Cr3bp", "options: map", "Orbit"],
-        "Distant retrograde orbit about P2: #{ period: days(4.8) } (or period_tu, jacobi, amplitude (km, max |y|), frequency). Epoch on the x-axis between L1 and P2, ydot > 0.",
-        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Dro, &opts) });
-    reg!(engine, "lyapunov", ["system: Cr3bp", "options: map", "Orbit"],
-        "Planar Lyapunov orbit: #{ l: 1, period: days(12.0) } (or period_tu, jacobi, amplitude (km, max |y|), frequency).",
-        session, |s: &mut System, opts: Map| { member(&session, s, OrbitKind::Lyapunov, &opts) });
-    reg!(engine, "family", ["system: Cr3bp", "kind: string", "options: map", "Family"],
-        "A family by continuation: family(\"halo\", #{ l: 2, branch: \"north\" }), family(\"lyapunov\", #{ l: 1 }), family(\"dro\", #{}).",
-        session, |s: &mut System, kind: &str, opts: Map| {
+    reg!(
+        engine,
+        "halo",
+        ["system: Cr3bp", "options: map", "Orbit"],
+        "Halo orbit (L1/L2, north/south, through the NRHO range): #{ l: 2, branch: \"north\", \
+        period: days(9.504) } or period_tu, jacobi, amplitude (km, max |z|), amplitude_lu, \
+        frequency (rad/TU, with frequency_index 1..); near: a period (s) to choose among \
+        several matches.",
+        session,
+        |s: &mut Cr3bpModel, opts: Map| { member(&session, s, OrbitKind::Halo, &opts) }
+    );
+    reg!(
+        engine,
+        "dro",
+        ["system: Cr3bp", "options: map", "Orbit"],
+        "Distant retrograde orbit about P2: #{ period: days(4.8) } (or period_tu, jacobi, \
+        amplitude (km, max |y|), frequency). Epoch on the x-axis between L1 and P2, ydot > 0.",
+        session,
+        |s: &mut Cr3bpModel, opts: Map| { member(&session, s, OrbitKind::Dro, &opts) }
+    );
+    reg!(
+        engine,
+        "lyapunov",
+        ["system: Cr3bp", "options: map", "Orbit"],
+        "Planar Lyapunov orbit: #{ l: 1, period: days(12.0) } (or period_tu, jacobi, amplitude \
+        (km, max |y|), frequency).",
+        session,
+        |s: &mut Cr3bpModel, opts: Map| { member(&session, s, OrbitKind::Lyapunov, &opts) }
+    );
+    reg!(
+        engine,
+        "family",
+        ["system: Cr3bp", "kind: string", "options: map", "Family"],
+        "A family by continuation: family(\"halo\", #{ l: 2, branch: \"north\" }), \
+        family(\"lyapunov\", #{ l: 1 }), family(\"dro\", #{}).",
+        session,
+        |s: &mut Cr3bpModel, kind: &str, opts: Map| {
             let k = parse_kind(kind)?;
             let o = Options::new(&opts, &["l", "branch"])?;
             let (l, branch) = l_branch(&o, k)?;
-            Ok(FamilyRef(family(&session, s, k, l, branch)?))
-        });
-    reg!(engine, "correct", ["system: Cr3bp", "state: Vec", "period_tu: float", "Orbit"],
-        "Correct a guess on the xz-plane (y = xdot = zdot = 0) with its period in TU held fixed; the guess's crossing stays the epoch.",
-        |s: &mut System, x: Dynamic, t: Dynamic| {
+            Ok(Family(family(&session, s, k, l, branch)?))
+        }
+    );
+    reg!(
+        engine,
+        "correct",
+        ["system: Cr3bp", "state: Vec", "period_tu: float", "Orbit"],
+        "Correct a guess on the xz-plane (y = xdot = zdot = 0) with its period in TU held \
+        fixed; the guess's crossing stays the epoch.",
+        |s: &mut Cr3bpModel, x: Dynamic, t: Dynamic| {
             let x0 = state(&x, "state")?;
             let t = number(&t, "period_tu")?;
             PeriodicOrbit::correct_guess(*s, &x0, t, &CorrectorOptions::default())
                 .script()
                 .map(|o| Orbit(Rc::new(o)))
-        });
+        }
+    );
 
     getter!(engine, "Orbit", "period", "float", "Period, TU.", |o: &mut Orbit| { Ok(o.0.period) });
     getter!(engine, "Orbit", "period_days", "float", "Period, days.", |o: &mut Orbit| {
@@ -315,12 +348,22 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "Monodromy matrix Phi(T, 0).",
         |o: &mut Orbit| { Ok(Matrix::from(&o.0.monodromy)) }
     );
-    reg!(engine, "modes", ["orbit: Orbit", "Modes"],
-        "Floquet modes (B&S Eq. 35-46): trivial, drift, center..., stable, unstable; v1 = +f(x0)/|f(x0)|.",
-        |o: &mut Orbit| { modes_of(&o.0, &Map::new()) });
-    reg!(engine, "modes", ["orbit: Orbit", "options: map", "Modes"],
-        "Floquet modes with options: #{ v1_sign: -1 } (B&S Table 2's sign of v1), #{ normalized: true } (Eq. 26).",
-        |o: &mut Orbit, opts: Map| { modes_of(&o.0, &opts) });
+    reg!(
+        engine,
+        "modes",
+        ["orbit: Orbit", "Modes"],
+        "Floquet modes (B&S Eq. 35-46): trivial, drift, center..., stable, unstable; v1 = \
+        +f(x0)/|f(x0)|.",
+        |o: &mut Orbit| { modes_of(&o.0, &Map::new()) }
+    );
+    reg!(
+        engine,
+        "modes",
+        ["orbit: Orbit", "options: map", "Modes"],
+        "Floquet modes with options: #{ v1_sign: -1 } (B&S Table 2's sign of v1), #{ \
+        normalized: true } (Eq. 26).",
+        |o: &mut Orbit, opts: Map| { modes_of(&o.0, &opts) }
+    );
     reg!(
         engine,
         "trajectory",
@@ -336,12 +379,12 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         Ok(describe_orbit(&o.0))
     });
 
-    getter!(engine, "Family", "len", "int", "Number of members.", |f: &mut FamilyRef| {
+    getter!(engine, "Family", "len", "int", "Number of members.", |f: &mut Family| {
         Ok(f.0.members.len() as INT)
     });
     macro_rules! column {
         ($name:literal, $doc:literal, |$m:ident, $fam:ident| $e:expr) => {
-            getter!(engine, "Family", $name, "array", $doc, |f: &mut FamilyRef| {
+            getter!(engine, "Family", $name, "array", $doc, |f: &mut Family| {
                 let $fam = &f.0;
                 Ok($fam.members.iter().map(|$m| Dynamic::from($e)).collect::<Array>())
             });
@@ -365,9 +408,13 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         m.frequencies.iter().map(|w| Dynamic::from_float(*w)).collect::<Array>()
     });
     column!("states", "Epoch state of each member.", |m, _f| Vector::from(&m.state0));
-    reg!(engine, "member", ["family: Family", "options: map", "Orbit"],
-        "Pick a member: #{ period | period_tu | jacobi | amplitude | amplitude_lu | frequency (+ frequency_index), near }.",
-        |f: &mut FamilyRef, opts: Map| {
+    reg!(
+        engine,
+        "member",
+        ["family: Family", "options: map", "Orbit"],
+        "Pick a member: #{ period | period_tu | jacobi | amplitude | amplitude_lu | frequency \
+        (+ frequency_index), near }.",
+        |f: &mut Family, opts: Map| {
             let o = Options::new(&opts, &MEMBER_KEYS[2..])?;
             let sel = selector(&o, &f.0.model)?;
             let near = match (o.number_opt("near")?, o.number_opt("near_tu")?) {
@@ -375,13 +422,14 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 (None, t) => t,
             };
             select(&f.0, &sel, near)
-        });
+        }
+    );
     reg!(
         engine,
         "at",
         ["family: Family", "i: int", "Orbit"],
         "Member i (0-based) as an orbit (monodromy from a full period).",
-        |f: &mut FamilyRef, i: INT| {
+        |f: &mut Family, i: INT| {
             let n = f.0.members.len();
             if i < 0 || i as usize >= n {
                 return Err(runtime_error(format!("family member {i} out of range 0..{n}")));
@@ -395,13 +443,9 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
                 })
         }
     );
-    reg!(
-        engine,
-        to_string,
-        ["family: Family", "string"],
-        "Readable summary.",
-        |f: &mut FamilyRef| { Ok(describe_family(&f.0)) }
-    );
+    reg!(engine, to_string, ["family: Family", "string"], "Readable summary.", |f: &mut Family| {
+        Ok(describe_family(&f.0))
+    });
 
     getter!(
         engine,
@@ -419,7 +463,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
     );
 }
 
-fn describe_family(f: &Family) -> String {
+fn describe_family(f: &families::Family) -> String {
     let tu = f.model.tu() / DAY;
     let (a, b) = f
         .members

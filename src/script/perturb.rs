@@ -22,7 +22,7 @@ use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::kepler::SphericalModes;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
-use crate::astro::perturb::{history, ConstantsHistory, HistorySpec, Model};
+use crate::astro::perturb::{self, history, HistorySpec, Model};
 use crate::astro::{Result, Vec6};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
@@ -30,9 +30,9 @@ use std::rc::Rc;
 
 /// The script type `ConstantsHistory`: c(t) of one model, shared cheaply between variables.
 #[derive(Debug, Clone)]
-pub struct History(pub Rc<ConstantsHistory>);
+pub struct ConstantsHistory(pub Rc<perturb::ConstantsHistory>);
 
-impl fmt::Display for History {
+impl fmt::Display for ConstantsHistory {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let h = &self.0;
         let span = h.times.last().map_or(0.0, |t| (t - h.t0) / h.period);
@@ -70,7 +70,8 @@ fn factory(
         "cartesian" => false,
         other => {
             return Err(runtime_error(format!(
-                "modes \"{other}\" not available (known: spherical, cartesian; the CW modes solve only the circular plant, which a J2 chief leaves at once)"
+                "modes \"{other}\" not available (known: spherical, cartesian; the CW modes \
+                 solve only the circular plant, which a J2 chief leaves at once)"
             )))
         }
     };
@@ -85,7 +86,7 @@ fn factory(
 }
 
 /// `chief.osculating(x0, options)`.
-fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<History> {
+fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<ConstantsHistory> {
     let x0 = six(x0, "x0")?;
     let o = Options::new(map, OSCULATING_KEYS)?;
     let name = o.string_or("model", "linear")?;
@@ -129,23 +130,32 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Histor
     }
     .script()?;
     h.label = format!("{}, {}", h.label, if j2 { "J2" } else { "two-body" });
-    Ok(History(Rc::new(h)))
+    Ok(ConstantsHistory(Rc::new(h)))
 }
 
-fn wrap_c(h: &ConstantsHistory, c: Vec6) -> ModalConstants {
+fn wrap_c(h: &perturb::ConstantsHistory, c: Vec6) -> ModalConstants {
     ModalConstants { c, names: h.names, unit: "km" }
 }
 
 /// Register `osculating` and `ConstantsHistory`.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
-    engine.register_type_with_name::<History>("ConstantsHistory");
-    reg!(engine, "osculating", ["chief: Kepler", "x0: Vec", "options: map", "ConstantsHistory"],
-        "B&S Eq. 29-33, 47-51 (Fig. 10): modal constants c(t) of the relative state x0 (LVLH at the epoch) in the chief's modes, with the chief's J2 (or `j2: true/false`).
-/// Options: model: \"linear\" (Eq. 30 with the J2 chief, default), \"nonlinear\" (Eq. 29), \"first_order\" (Eq. 50),
-///   \"stm\" (linear STM about the true chief, mapped), \"truth\" (chief and deputy propagated, c = Psi^-1 x);
-///   orbits (1; unperturbed periods), points (400), modes (\"spherical\" or \"cartesian\"), normalize (true, Eq. 26),
-///   reinit: [t, ...] or reinit_every: k orbits (new modes from the osculating true chief, c mapped across), tol (1e-12; truth 1e-13).",
-        |c: &mut KeplerChief, x0: Dynamic, options: Map| osculating(c, &x0, &options));
+    engine.register_type_with_name::<ConstantsHistory>("ConstantsHistory");
+    reg!(
+        engine,
+        "osculating",
+        ["chief: Kepler", "x0: Vec", "options: map", "ConstantsHistory"],
+        "B&S Eq. 29-33, 47-51 (Fig. 10): modal constants c(t) of the relative state x0 (LVLH at \
+        the epoch) in the chief's modes, with the chief's J2 (or `j2: true/false`).\n\
+        Options: model: \"linear\" (Eq. 30 with the J2 chief, default), \"nonlinear\" (Eq. 29), \
+        \"first_order\" (Eq. 50),\n\
+          \"stm\" (linear STM about the true chief, mapped), \"truth\" (chief and deputy \
+        propagated, c = Psi^-1 x);\n\
+          orbits (1; unperturbed periods), points (400), modes (\"spherical\" or \
+        \"cartesian\"), normalize (true, Eq. 26),\n\
+          reinit: [t, ...] or reinit_every: k orbits (new modes from the osculating true chief, \
+        c mapped across), tol (1e-12; truth 1e-13).",
+        |c: &mut KeplerChief, x0: Dynamic, options: Map| osculating(c, &x0, &options)
+    );
     reg!(
         engine,
         "osculating",
@@ -154,16 +164,21 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         |c: &mut KeplerChief, x0: Dynamic| osculating(c, &x0, &Map::new())
     );
 
-    getter!(engine, "ConstantsHistory", "t", "array", "Sample times, s.", |h: &mut History| Ok(
-        floats(h.0.times.iter().copied())
-    ));
+    getter!(
+        engine,
+        "ConstantsHistory",
+        "t",
+        "array",
+        "Sample times, s.",
+        |h: &mut ConstantsHistory| Ok(floats(h.0.times.iter().copied()))
+    );
     getter!(
         engine,
         "ConstantsHistory",
         "orbits",
         "array",
         "Sample times in reference orbits (t - t0) / T.",
-        |h: &mut History| Ok(floats(h.0.times.iter().map(|t| (t - h.0.t0) / h.0.period)))
+        |h: &mut ConstantsHistory| Ok(floats(h.0.times.iter().map(|t| (t - h.0.t0) / h.0.period)))
     );
     getter!(
         engine,
@@ -171,7 +186,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "c",
         "array",
         "c at every sample (ModalConstants, c[0] is c1).",
-        |h: &mut History| Ok(h
+        |h: &mut ConstantsHistory| Ok(h
             .0
             .constants
             .iter()
@@ -184,7 +199,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "first",
         "ModalConstants",
         "c at the first sample.",
-        |h: &mut History| Ok(wrap_c(
+        |h: &mut ConstantsHistory| Ok(wrap_c(
             &h.0,
             h.0.constants.first().copied().unwrap_or_else(Vec6::zeros)
         ))
@@ -195,7 +210,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "last",
         "ModalConstants",
         "c at the last sample.",
-        |h: &mut History| Ok(wrap_c(
+        |h: &mut ConstantsHistory| Ok(wrap_c(
             &h.0,
             h.0.constants.last().copied().unwrap_or_else(Vec6::zeros)
         ))
@@ -206,7 +221,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "model",
         "string",
         "The model: linear, nonlinear, first_order, stm, truth (\"difference\" for h1 - h2).",
-        |h: &mut History| Ok(h.0.model.map_or("difference", |m| m.name()).to_string())
+        |h: &mut ConstantsHistory| Ok(h.0.model.map_or("difference", |m| m.name()).to_string())
     );
     getter!(
         engine,
@@ -214,7 +229,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "label",
         "string",
         "What the history is (equation, gravity).",
-        |h: &mut History| Ok(h.0.label.clone())
+        |h: &mut ConstantsHistory| Ok(h.0.label.clone())
     );
     getter!(
         engine,
@@ -222,7 +237,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "period",
         "float",
         "Reference (unperturbed) period, s.",
-        |h: &mut History| Ok(h.0.period)
+        |h: &mut ConstantsHistory| Ok(h.0.period)
     );
     getter!(
         engine,
@@ -230,7 +245,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "reinit",
         "array",
         "Re-initialisation times, s.",
-        |h: &mut History| Ok(floats(h.0.reinit.iter().copied()))
+        |h: &mut ConstantsHistory| Ok(floats(h.0.reinit.iter().copied()))
     );
     getter!(
         engine,
@@ -238,7 +253,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "states",
         "array",
         "The relative state x = Psi c (Vec, LVLH) at every sample.",
-        |h: &mut History| Ok(h
+        |h: &mut ConstantsHistory| Ok(h
             .0
             .states
             .iter()
@@ -250,42 +265,51 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "len",
         ["h: ConstantsHistory", "int"],
         "Number of samples.",
-        |h: &mut History| Ok(h.0.len() as INT)
+        |h: &mut ConstantsHistory| Ok(h.0.len() as INT)
     );
     reg!(
         engine,
         "values",
         ["h: ConstantsHistory", "i: int", "array"],
         "c_i at every sample (i 0-based: 0 is c1).",
-        |h: &mut History, i: INT| Ok(floats(h.0.values(constant_index(i)?).script()?))
+        |h: &mut ConstantsHistory, i: INT| Ok(floats(h.0.values(constant_index(i)?).script()?))
     );
     reg!(
         engine,
         "changes",
         ["h: ConstantsHistory", "i: int", "array"],
         "c_i(t) - c_i(t0) at every sample (i 0-based).",
-        |h: &mut History, i: INT| Ok(floats(h.0.changes(constant_index(i)?).script()?))
+        |h: &mut ConstantsHistory, i: INT| Ok(floats(h.0.changes(constant_index(i)?).script()?))
     );
     reg!(
         engine,
         "ranges",
         ["h: ConstantsHistory", "array"],
         "Range (max - min) of each constant over each reference orbit: one array of 6 per orbit.",
-        |h: &mut History| Ok(h
+        |h: &mut ConstantsHistory| Ok(h
             .0
             .per_orbit_ranges()
             .iter()
             .map(|r| Dynamic::from(floats(r.iter().copied())))
             .collect::<Array>())
     );
-    reg!(engine, "correlation", ["h: ConstantsHistory", "i: int", "j: int", "float"], "Pearson correlation of the changes of c_i and c_j (0-based; Fig. 10: c5, c6 are indices 4, 5).",
-        |h: &mut History, i: INT, j: INT| h.0.correlation(constant_index(i)?, constant_index(j)?).script());
+    reg!(
+        engine,
+        "correlation",
+        ["h: ConstantsHistory", "i: int", "j: int", "float"],
+        "Pearson correlation of the changes of c_i and c_j (0-based; Fig. 10: c5, c6 are \
+        indices 4, 5).",
+        |h: &mut ConstantsHistory, i: INT, j: INT| h
+            .0
+            .correlation(constant_index(i)?, constant_index(j)?)
+            .script()
+    );
     reg!(
         engine,
         "increment_correlation",
         ["h: ConstantsHistory", "i: int", "j: int", "float"],
         "Pearson correlation of the sample-to-sample increments of c_i and c_j.",
-        |h: &mut History, i: INT, j: INT| h
+        |h: &mut ConstantsHistory, i: INT, j: INT| h
             .0
             .increment_correlation(constant_index(i)?, constant_index(j)?)
             .script()
@@ -295,21 +319,21 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "max_abs",
         ["h: ConstantsHistory", "array"],
         "Largest |c_i| over the samples, per constant (for differences h1 - h2).",
-        |h: &mut History| Ok(floats(h.0.max_abs().iter().copied()))
+        |h: &mut ConstantsHistory| Ok(floats(h.0.max_abs().iter().copied()))
     );
     reg!(
         engine,
         "max_abs_change",
         ["h: ConstantsHistory", "array"],
         "Largest |c_i(t) - c_i(t0)|, per constant.",
-        |h: &mut History| Ok(floats(h.0.max_abs_change().iter().copied()))
+        |h: &mut ConstantsHistory| Ok(floats(h.0.max_abs_change().iter().copied()))
     );
     reg!(
         engine,
         "to_csv",
         ["h: ConstantsHistory", "string"],
         "CSV text: t,c1..c6,x,y,z,xdot,ydot,zdot,segment.",
-        |h: &mut History| Ok(h.0.to_csv())
+        |h: &mut ConstantsHistory| Ok(h.0.to_csv())
     );
     reg!(
         engine,
@@ -317,17 +341,21 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["h: ConstantsHistory", "file: string", "string"],
         "Write the CSV into the output folder (`.csv` added if missing); returns the path.",
         session,
-        |h: &mut History, file: &str| session.write_output(file, "csv", h.0.to_csv().as_bytes())
+        |h: &mut ConstantsHistory, file: &str| session.write_output(
+            file,
+            "csv",
+            h.0.to_csv().as_bytes()
+        )
     );
     // h1 - h2: sample by sample; h - c: a constant vector (ModalConstants, Vec or array)
     // subtracted from every sample, e.g. `h - h.first` for the changes.
-    op!(engine, "-", |a: &mut History, b: Dynamic| {
-        if let Some(b) = b.clone().try_cast::<History>() {
-            return Ok(History(Rc::new(a.0.difference(&b.0).script()?)));
+    op!(engine, "-", |a: &mut ConstantsHistory, b: Dynamic| {
+        if let Some(b) = b.clone().try_cast::<ConstantsHistory>() {
+            return Ok(ConstantsHistory(Rc::new(a.0.difference(&b.0).script()?)));
         }
         let c = six(&b, "ConstantsHistory - c")?;
         let h = &a.0;
-        Ok(History(Rc::new(ConstantsHistory {
+        Ok(ConstantsHistory(Rc::new(perturb::ConstantsHistory {
             model: None,
             label: format!("[{}] - c", h.label),
             constants: h.constants.iter().map(|x| x - c).collect(),
@@ -339,6 +367,6 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         to_string,
         ["h: ConstantsHistory", "string"],
         "Readable summary.",
-        |h: &mut History| { Ok(h.to_string()) }
+        |h: &mut ConstantsHistory| { Ok(h.to_string()) }
     );
 }

@@ -11,10 +11,8 @@ use super::session::Session;
 use crate::astro::control::grid;
 use crate::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions, ImpulsiveSolution};
 use crate::astro::control::lqr::{lqr, LqrSolution, LqrWeights};
-use crate::astro::control::plan::{
-    Applied, Cr3bpFrame, Cr3bpNonlinear, LvlhNonlinear, ManeuverPlan,
-};
-use crate::astro::control::two_burn::{two_burn, two_burn_scan};
+use crate::astro::control::plan::{self, Applied, Cr3bpFrame, Cr3bpNonlinear, LvlhNonlinear};
+use crate::astro::control::two_burn::{two_burn, two_burn_scan, PairCost, TwoBurn};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::dynamics::j2::J2Gravity;
 use crate::astro::dynamics::twobody::TwoBody;
@@ -25,26 +23,55 @@ use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
 
-/// The script type `ManeuverPlan`.
+/// How a plan was found: the solver's own result, which holds the plan.
 #[derive(Clone)]
-pub struct PlanScript {
-    /// The plan.
-    pub plan: ManeuverPlan,
-    /// The modes it was planned with (for c(t) -> x(t)).
-    pub modes: Modes,
-    /// The optimiser's certificate (impulsive plans only).
-    pub certificate: Option<Rc<ImpulsiveSolution>>,
-    /// Condition number of a two-burn solve.
-    pub condition: Option<f64>,
-    /// d(total)/dt1, d(total)/dt2 of a two-burn solve.
-    pub sensitivity: Option<[f64; 2]>,
+pub enum Solution {
+    /// The fuel-optimal impulsive plan with the optimiser's certificate (B&S Eq. 56-63).
+    Impulsive(Rc<ImpulsiveSolution>),
+    /// Two burns with the conditioning of their 6x6 system.
+    TwoBurn(Rc<TwoBurn>),
 }
 
-impl fmt::Display for PlanScript {
+/// The script type `ManeuverPlan`: a solver's plan and the modes it was planned with (for
+/// c(t) -> x(t)).
+#[derive(Clone)]
+pub struct ManeuverPlan {
+    /// The solver's result.
+    pub solution: Solution,
+    /// The modes of the plan.
+    pub modes: Modes,
+}
+
+impl ManeuverPlan {
+    /// The plan.
+    pub fn plan(&self) -> &plan::ManeuverPlan {
+        match &self.solution {
+            Solution::Impulsive(s) => &s.plan,
+            Solution::TwoBurn(t) => &t.plan,
+        }
+    }
+
+    /// The optimiser's certificate, or an error naming `what` for other plans.
+    fn certificate(&self, what: &str) -> RhaiResult<&ImpulsiveSolution> {
+        match &self.solution {
+            Solution::Impulsive(s) => Ok(s),
+            _ => Err(runtime_error(format!("`{what}` exists only for plans from plan_impulsive"))),
+        }
+    }
+
+    fn two_burn(&self) -> Option<&TwoBurn> {
+        match &self.solution {
+            Solution::TwoBurn(t) => Some(t),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for ManeuverPlan {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.plan)?;
-        if let Some(c) = &self.certificate {
-            write!(
+        write!(f, "{}", self.plan())?;
+        match &self.solution {
+            Solution::Impulsive(c) => write!(
                 f,
                 "\n  J primal {:.9e}, dual {:.9e} (gap {:.1e}); {} active of {} candidate times; \
                  Eq. 63 residual {:.1e}; clarabel {} ({} iterations, {} solve(s))",
@@ -57,27 +84,41 @@ impl fmt::Display for PlanScript {
                 c.status,
                 c.iterations,
                 c.rounds
-            )?;
+            ),
+            Solution::TwoBurn(t) => {
+                let [d1, d2] = t.sensitivity;
+                write!(f, "\n  condition number of [B_c(t1) B_c(t2)]: {:.3e}", t.condition)?;
+                write!(f, "; d(total)/dt1 = {d1:.3e}, d(total)/dt2 = {d2:.3e}")
+            }
         }
-        if let Some(k) = self.condition {
-            write!(f, "\n  condition number of [B_c(t1) B_c(t2)]: {k:.3e}")?;
-        }
-        if let Some([d1, d2]) = self.sensitivity {
-            write!(f, "; d(total)/dt1 = {d1:.3e}, d(total)/dt2 = {d2:.3e}")?;
-        }
-        Ok(())
     }
 }
 
-/// The script type `LqrResult`.
+/// The script type `LqrResult`: the solution, the modes and the reference it tracks.
 #[derive(Clone)]
-pub struct LqrScript {
+pub struct LqrResult {
     sol: Rc<LqrSolution>,
     modes: Modes,
     c_ref: Vec6,
 }
 
-impl fmt::Display for LqrScript {
+impl LqrResult {
+    /// x(t) = Psi(t) (c_ref + dc(t)) on the samples, or the reference Psi(t) c_ref alone.
+    /// (The core's `LqrSolution` keeps neither c_ref nor the modes, so the map is here.)
+    fn states(&self, with_control: bool) -> RhaiResult<Array> {
+        let s = &self.sol;
+        s.times
+            .iter()
+            .zip(&s.dc)
+            .map(|(&t, dc)| {
+                let c = if with_control { self.c_ref + dc } else { self.c_ref };
+                Ok(vec_of(&(self.modes.inner.psi(t).script()? * c)))
+            })
+            .collect()
+    }
+}
+
+impl fmt::Display for LqrResult {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = &self.sol;
         write!(
@@ -150,8 +191,8 @@ fn mat3_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat3> {
     Ok(Mat3::from_diagonal(&Vec3::new(d[0], d[1], d[2])))
 }
 
-fn burns_array(plan: &ManeuverPlan) -> Array {
-    plan.burns
+fn burns_array(p: &plan::ManeuverPlan) -> Array {
+    p.burns
         .iter()
         .map(|b| {
             let mut m = Map::new();
@@ -182,30 +223,98 @@ fn applied_map(a: &Applied) -> Map {
 }
 
 /// `#{ from, to, points }` of `apply`, defaulting to [epoch, last burn + one period], 400.
-fn apply_span(p: &PlanScript, map: &Map, extra: &[&str]) -> RhaiResult<(f64, f64, Vec<f64>)> {
+fn apply_span(p: &ManeuverPlan, map: &Map, extra: &[&str]) -> RhaiResult<(f64, f64, Vec<f64>)> {
     let mut known = vec!["from", "to", "points"];
     known.extend_from_slice(extra);
     let o = Options::new(map, &known)?;
     let m = &p.modes.inner;
     let from = o.number_or("from", m.epoch())?;
-    let last = p.plan.burns.last().map_or(from, |b| b.t);
+    let last = p.plan().burns.last().map_or(from, |b| b.t);
     let to = o.number_or("to", last + m.period())?;
     let times = grid(from, to, o.count("points", 400, POINTS)?).script()?;
     Ok((from, to, times))
 }
 
+fn pair_map(p: &PairCost) -> Dynamic {
+    let mut b = Map::new();
+    b.insert("t1".into(), Dynamic::from_float(p.t1));
+    b.insert("t2".into(), Dynamic::from_float(p.t2));
+    b.insert("total_dv".into(), Dynamic::from_float(p.total_dv));
+    b.insert("condition".into(), Dynamic::from_float(p.condition));
+    Dynamic::from(b)
+}
+
+const IMPULSIVE_KEYS: &[&str] = &[
+    "from",
+    "to",
+    "points",
+    "times",
+    "max_dv",
+    "merge",
+    "merge_angle",
+    "merge_tol",
+    "active_tol",
+    "working_set",
+];
+
+const PLAN_IMPULSIVE_DOC: &str = "\
+B&S Eq. 56-63: the fuel-optimal impulsive plan (SOCP, clarabel) from c0 to c_target.
+Options: `from`, `to`, `points` (default 100) or `times: [...]` (candidate burn times); \
+`max_dv` (per-burn cap);
+`merge` (merge burns split across neighbouring grid points, default false), `merge_angle` \
+(rad, default 5 deg),
+`merge_tol` (1e-3), `active_tol` (1e-4), `working_set` (default true; exact).";
+
+const TWO_BURN_DOC: &str = "Two burns at t1 < t2 from c0 to c_target \
+([B_c(t1) B_c(t2)] dv = dc*); `condition` and a warning near singular geometry.";
+
+const TWO_BURN_SCAN_DOC: &str = "Two-burn cost of every pair of times of \
+`#{ from, to, points }` or `#{ times }`: #{ best: #{ t1, t2, total_dv, condition }, t1, t2, \
+total_dv, condition } (arrays over the pairs; NaN where singular).";
+
+const LQR_DOC: &str = "\
+B&S Eq. 52-55: LQR in c-space tracking the natural reference c_ref from c0 over [from, to].
+Options: `from`, `to` (required), `q`, `s` (number = multiple of I, 6 numbers = diagonal, or a \
+6x6 Mat; default q 0, s 0),
+`r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).";
+
+const APPLY_KEPLER_DOC: &str = "\
+Apply the burns from x(from) = Psi(from) c0 in the linear model and in nonlinear two-body (or \
+J2, as the chief) dynamics.
+Options: from (default the epoch), to (default last burn + one period), points (400). Returns \
+#{ times, linear, nonlinear, residual (final nonlinear - linear), position_residual, \
+velocity_residual, max_position_error }.";
+
+const APPLY_CR3BP_DOC: &str = "\
+Apply the burns in the nonlinear CR3BP about a target whose rotating-frame state at `from` is \
+`target`.
+Options: from (default the epoch), to, points (as for Kepler chiefs), frame (\"rotating\" \
+default, or \"lvlh\": the modes' relative-state frame).";
+
+const TO_CSV_DOC: &str = "Write the burns as CSV (t, dv_x, dv_y, dv_z, dv, dc1..dc6) into the \
+output folder; returns the path.";
+
+const TO_JSON_DOC: &str = "Write the plan as JSON (burns, constants, total, warnings, and the \
+optimiser's certificate) into the output folder.";
+
 /// Register the plan functions and types.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
-    engine.register_type_with_name::<PlanScript>("ManeuverPlan");
-    engine.register_type_with_name::<LqrScript>("LqrResult");
+    engine.register_type_with_name::<ManeuverPlan>("ManeuverPlan");
+    engine.register_type_with_name::<LqrResult>("LqrResult");
 
-    reg!(engine, "plan_impulsive", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "options: Map", "ManeuverPlan"],
-        "B&S Eq. 56-63: the fuel-optimal impulsive plan (SOCP, clarabel) from c0 to c_target.
-/// Options: `from`, `to`, `points` (default 100) or `times: [...]` (candidate burn times); `max_dv` (per-burn cap);
-/// `merge` (merge burns split across neighbouring grid points, default false), `merge_angle` (rad, default 5 deg),
-/// `merge_tol` (1e-3), `active_tol` (1e-4), `working_set` (default true; exact).",
+    reg!(
+        engine,
+        "plan_impulsive",
+        [
+            "modes: Modes",
+            "c0: ModalConstants|Vec",
+            "c_target: ModalConstants|Vec",
+            "options: Map",
+            "ManeuverPlan"
+        ],
+        PLAN_IMPULSIVE_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let o = Options::new(&map, &["from", "to", "points", "times", "max_dv", "merge", "merge_angle", "merge_tol", "active_tol", "working_set"])?;
+            let o = Options::new(&map, IMPULSIVE_KEYS)?;
             let mut opts = ImpulsiveOptions::on(candidates(&o)?);
             opts.max_dv = o.number_opt("max_dv")?.or(opts.max_dv);
             opts.merge = o.bool_or("merge", opts.merge)?;
@@ -213,256 +322,202 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             opts.merge_tol = o.number_or("merge_tol", opts.merge_tol)?;
             opts.active_tol = o.number_or("active_tol", opts.active_tol)?;
             opts.working_set = o.bool_or("working_set", opts.working_set)?;
-            let c0 = six(&c0, "c0")?;
-            let c1 = six(&c1, "c_target")?;
+            let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
             let sol = plan_impulsive(m.inner.as_ref(), &c0, &c1, &opts).script()?;
-            Ok(PlanScript { plan: sol.plan.clone(), modes: m.clone(), certificate: Some(Rc::new(sol)), condition: None, sensitivity: None })
-        });
-    reg!(engine, "two_burn", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "t1: float", "t2: float", "ManeuverPlan"],
-        "Two burns at t1 < t2 from c0 to c_target ([B_c(t1) B_c(t2)] dv = dc*); `condition` and a warning near singular geometry.",
+            Ok(ManeuverPlan { solution: Solution::Impulsive(Rc::new(sol)), modes: m.clone() })
+        }
+    );
+    reg!(
+        engine,
+        "two_burn",
+        [
+            "modes: Modes",
+            "c0: ModalConstants|Vec",
+            "c_target: ModalConstants|Vec",
+            "t1: float",
+            "t2: float",
+            "ManeuverPlan"
+        ],
+        TWO_BURN_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, t1: Dynamic, t2: Dynamic| {
-            let c0 = six(&c0, "c0")?;
-            let c1 = six(&c1, "c_target")?;
-            let tb = two_burn(m.inner.as_ref(), &c0, &c1, number(&t1, "t1")?, number(&t2, "t2")?).script()?;
-            Ok(PlanScript { plan: tb.plan, modes: m.clone(), certificate: None, condition: Some(tb.condition), sensitivity: Some(tb.sensitivity) })
-        });
-    reg!(engine, "two_burn_scan", ["modes: Modes", "c0: ModalConstants|Vec", "c_target: ModalConstants|Vec", "options: Map", "map"],
-        "Two-burn cost of every pair of times of `#{ from, to, points }` or `#{ times }`: #{ best: #{ t1, t2, total_dv, condition }, t1, t2, total_dv, condition } (arrays over the pairs; NaN where singular).",
+            let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
+            let (t1, t2) = (number(&t1, "t1")?, number(&t2, "t2")?);
+            let tb = two_burn(m.inner.as_ref(), &c0, &c1, t1, t2).script()?;
+            Ok(ManeuverPlan { solution: Solution::TwoBurn(Rc::new(tb)), modes: m.clone() })
+        }
+    );
+    reg!(
+        engine,
+        "two_burn_scan",
+        [
+            "modes: Modes",
+            "c0: ModalConstants|Vec",
+            "c_target: ModalConstants|Vec",
+            "options: Map",
+            "map"
+        ],
+        TWO_BURN_SCAN_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let o = Options::new(&map, &["from", "to", "points", "times"])?;
-            let times = candidates(&o)?;
-            let c0 = six(&c0, "c0")?;
-            let c1 = six(&c1, "c_target")?;
+            let times = candidates(&Options::new(&map, &["from", "to", "points", "times"])?)?;
+            let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
             let (pairs, best) = two_burn_scan(m.inner.as_ref(), &c0, &c1, &times).script()?;
+            let column = |f: fn(&PairCost) -> f64| Dynamic::from(floats(pairs.iter().map(f)));
             let mut out = Map::new();
-            let pair_map = |p: &crate::astro::control::two_burn::PairCost| {
-                let mut b = Map::new();
-                b.insert("t1".into(), Dynamic::from_float(p.t1));
-                b.insert("t2".into(), Dynamic::from_float(p.t2));
-                b.insert("total_dv".into(), Dynamic::from_float(p.total_dv));
-                b.insert("condition".into(), Dynamic::from_float(p.condition));
-                Dynamic::from(b)
-            };
             out.insert("best".into(), best.as_ref().map_or(Dynamic::UNIT, pair_map));
-            out.insert("t1".into(), Dynamic::from(floats(pairs.iter().map(|p| p.t1))));
-            out.insert("t2".into(), Dynamic::from(floats(pairs.iter().map(|p| p.t2))));
-            out.insert("total_dv".into(), Dynamic::from(floats(pairs.iter().map(|p| p.total_dv))));
-            out.insert("condition".into(), Dynamic::from(floats(pairs.iter().map(|p| p.condition))));
+            out.insert("t1".into(), column(|p| p.t1));
+            out.insert("t2".into(), column(|p| p.t2));
+            out.insert("total_dv".into(), column(|p| p.total_dv));
+            out.insert("condition".into(), column(|p| p.condition));
             Ok(out)
-        });
-    reg!(engine, "lqr", ["modes: Modes", "c0: ModalConstants|Vec", "c_ref: ModalConstants|Vec", "options: Map", "LqrResult"],
-        "B&S Eq. 52-55: LQR in c-space tracking the natural reference c_ref from c0 over [from, to].
-/// Options: `from`, `to` (required), `q`, `s` (number = multiple of I, 6 numbers = diagonal, or a 6x6 Mat; default q 0, s 0),
-/// `r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).",
+        }
+    );
+    reg!(
+        engine,
+        "lqr",
+        [
+            "modes: Modes",
+            "c0: ModalConstants|Vec",
+            "c_ref: ModalConstants|Vec",
+            "options: Map",
+            "LqrResult"
+        ],
+        LQR_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
             let o = Options::new(&map, &["from", "to", "q", "r", "s", "samples"])?;
             let q = o.get("q").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "q"))?;
             let s = o.get("s").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "s"))?;
             let r = mat3_weight(o.require("r", "(control weight)")?, "r")?;
             let samples = o.count("samples", 401, POINTS)?;
-            let c0 = six(&c0, "c0")?;
-            let c1 = six(&c1, "c_ref")?;
-            let sol = lqr(m.inner.as_ref(), &c0, &c1, o.number("from")?, o.number("to")?, &LqrWeights { q, r, s }, samples).script()?;
-            Ok(LqrScript { sol: Rc::new(sol), modes: m.clone(), c_ref: c1 })
-        });
+            let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_ref")?);
+            let (from, to) = (o.number("from")?, o.number("to")?);
+            let weights = LqrWeights { q, r, s };
+            let sol = lqr(m.inner.as_ref(), &c0, &c1, from, to, &weights, samples).script()?;
+            Ok(LqrResult { sol: Rc::new(sol), modes: m.clone(), c_ref: c1 })
+        }
+    );
+    register_plan(engine, session);
+    register_lqr(engine);
+}
 
-    // ManeuverPlan.
-    getter!(
-        engine,
-        "ManeuverPlan",
+/// The getters and methods of `ManeuverPlan`.
+fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
+    macro_rules! plan_getter {
+        ($prop:literal, $ret:literal, $doc:literal, |$p:ident| $body:expr) => {
+            getter!(engine, "ManeuverPlan", $prop, $ret, $doc, |$p: &mut ManeuverPlan| $body);
+        };
+    }
+    plan_getter!(
         "burns",
         "array",
         "The burns: array of #{ t, dv (Vec, modes' frame), dv_norm }.",
-        |p: &mut PlanScript| { Ok(burns_array(&p.plan)) }
+        |p| { Ok(burns_array(p.plan())) }
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "total_dv",
-        "float",
-        "Sum of the burn magnitudes (km/s, or LU/TU).",
-        |p: &mut PlanScript| { Ok(p.plan.total_dv()) }
-    );
-    getter!(engine, "ManeuverPlan", "count", "int", "Number of burns.", |p: &mut PlanScript| {
-        Ok(p.plan.count() as INT)
+    plan_getter!("total_dv", "float", "Sum of the burn magnitudes (km/s, or LU/TU).", |p| {
+        Ok(p.plan().total_dv())
     });
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!("count", "int", "Number of burns.", |p| Ok(p.plan().count() as INT));
+    plan_getter!(
         "warnings",
         "array",
         "What the solver noticed (inexact status, near-singular geometry, merges).",
-        |p: &mut PlanScript| {
-            Ok(p.plan.warnings.iter().map(|w| Dynamic::from(w.clone())).collect::<Array>())
-        }
+        |p| Ok(p.plan().warnings.iter().map(|w| Dynamic::from(w.clone())).collect::<Array>())
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "c0",
-        "ModalConstants",
-        "Constants before the burns.",
-        |p: &mut PlanScript| { Ok(p.modes.wrap(p.plan.c0)) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "c_target",
-        "ModalConstants",
-        "The requested constants.",
-        |p: &mut PlanScript| { Ok(p.modes.wrap(p.plan.c_target)) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "c_final",
-        "ModalConstants",
-        "Constants after all burns (linear model).",
-        |p: &mut PlanScript| { Ok(p.modes.wrap(p.plan.final_constants())) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "target_error",
-        "float",
-        "|c_final - c_target| / |c_target - c0|.",
-        |p: &mut PlanScript| { Ok(p.plan.target_error()) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!("c0", "ModalConstants", "Constants before the burns.", |p| {
+        Ok(p.modes.wrap(p.plan().c0))
+    });
+    plan_getter!("c_target", "ModalConstants", "The requested constants.", |p| {
+        Ok(p.modes.wrap(p.plan().c_target))
+    });
+    plan_getter!("c_final", "ModalConstants", "Constants after all burns (linear model).", |p| {
+        Ok(p.modes.wrap(p.plan().final_constants()))
+    });
+    plan_getter!("target_error", "float", "|c_final - c_target| / |c_target - c0|.", |p| {
+        Ok(p.plan().target_error())
+    });
+    plan_getter!(
         "condition",
         "float",
         "Condition number of a two-burn solve (NaN for other plans).",
-        |p: &mut PlanScript| { Ok(p.condition.unwrap_or(f64::NAN)) }
+        |p| Ok(p.two_burn().map_or(f64::NAN, |t| t.condition))
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!(
         "sensitivity",
         "array",
         "Two-burn plans: [d(total)/dt1, d(total)/dt2] (empty for other plans).",
-        |p: &mut PlanScript| { Ok(p.sensitivity.map_or_else(Array::new, floats)) }
+        |p| Ok(p.two_burn().map_or_else(Array::new, |t| floats(t.sensitivity)))
     );
-    let cert = |p: &PlanScript, what: &str| -> RhaiResult<Rc<ImpulsiveSolution>> {
-        p.certificate.clone().ok_or_else(|| {
-            runtime_error(format!("`{what}` exists only for plans from plan_impulsive"))
-        })
-    };
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!(
         "cost_primal",
         "float",
         "Primal optimum sum |dv| on the candidate grid (Eq. 57).",
-        |p: &mut PlanScript| { Ok(cert(p, "cost_primal")?.cost_primal) }
+        |p| { Ok(p.certificate("cost_primal")?.cost_primal) }
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!(
         "cost_dual",
         "float",
         "Dual optimum eta^T dc* (Eq. 61; with a cap, minus the cap term).",
-        |p: &mut PlanScript| { Ok(cert(p, "cost_dual")?.cost_dual) }
+        |p| Ok(p.certificate("cost_dual")?.cost_dual)
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "gap",
-        "float",
-        "|primal - dual| / primal.",
-        |p: &mut PlanScript| { Ok(cert(p, "gap")?.gap) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "eta",
-        "Vec",
-        "The dual vector eta of Eq. 61.",
-        |p: &mut PlanScript| { Ok(Vector::from(&cert(p, "eta")?.eta)) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "candidate_times",
-        "array",
-        "The candidate burn times.",
-        |p: &mut PlanScript| { Ok(floats(cert(p, "candidate_times")?.times.iter().copied())) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!("gap", "float", "|primal - dual| / primal.", |p| Ok(p.certificate("gap")?.gap));
+    plan_getter!("eta", "Vec", "The dual vector eta of Eq. 61.", |p| {
+        Ok(Vector::from(&p.certificate("eta")?.eta))
+    });
+    plan_getter!("candidate_times", "array", "The candidate burn times.", |p| {
+        Ok(floats(p.certificate("candidate_times")?.times.iter().copied()))
+    });
+    plan_getter!(
         "switching",
         "array",
         "|B_c(t)^T eta| at each candidate time (1 where burns are optimal).",
-        |p: &mut PlanScript| { Ok(floats(cert(p, "switching")?.switching.iter().copied())) }
+        |p| Ok(floats(p.certificate("switching")?.switching.iter().copied()))
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!(
         "active_times",
         "array",
         "Candidate times where |B_c^T eta| = 1 (within active_tol).",
-        |p: &mut PlanScript| {
-            let c = cert(p, "active_times")?;
+        |p| {
+            let c = p.certificate("active_times")?;
             Ok(floats(c.active.iter().map(|&j| c.times[j])))
         }
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!(
         "eq63_residual",
         "float",
         "Relative residual of Eq. 63 on the active times.",
-        |p: &mut PlanScript| { Ok(cert(p, "eq63_residual")?.eq63_residual) }
+        |p| { Ok(p.certificate("eq63_residual")?.eq63_residual) }
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!(
         "eq63_magnitudes",
         "array",
         "The burn magnitudes solving Eq. 63 on the active times.",
-        |p: &mut PlanScript| {
-            Ok(floats(cert(p, "eq63_magnitudes")?.eq63_magnitudes.iter().copied()))
-        }
+        |p| Ok(floats(p.certificate("eq63_magnitudes")?.eq63_magnitudes.iter().copied()))
     );
-    getter!(
-        engine,
-        "ManeuverPlan",
-        "status",
-        "string",
-        "Clarabel's status.",
-        |p: &mut PlanScript| { Ok(cert(p, "status")?.status.clone()) }
-    );
-    getter!(
-        engine,
-        "ManeuverPlan",
+    plan_getter!("status", "string", "Clarabel's status.", |p| {
+        Ok(p.certificate("status")?.status.clone())
+    });
+    plan_getter!(
         "grid_total_dv",
         "float",
         "Total of the plan on the grid, before any merge.",
-        |p: &mut PlanScript| { Ok(cert(p, "grid_total_dv")?.grid_plan.total_dv()) }
+        |p| { Ok(p.certificate("grid_total_dv")?.grid_plan.total_dv()) }
     );
     reg!(
         engine,
         "constants_at",
         ["plan: ManeuverPlan", "t: float", "ModalConstants"],
         "c(t): piecewise constant, a burn at t_j counted from t_j on (Eq. 56).",
-        |p: &mut PlanScript, t: Dynamic| {
-            Ok(p.modes.wrap(p.plan.constants_at(number(&t, "t")?)))
-        }
+        |p: &mut ManeuverPlan, t: Dynamic| Ok(p
+            .modes
+            .wrap(p.plan().constants_at(number(&t, "t")?)))
     );
     reg!(
         engine,
         "history",
         ["plan: ManeuverPlan", "times: array|Map", "array"],
         "c(t) on times (an array, or #{ from, to, points }): array of ModalConstants.",
-        |p: &mut PlanScript, times: Dynamic| {
-            let ts = times_arg(&times)?;
-            Ok(p.plan
-                .history(&ts)
-                .into_iter()
-                .map(|(_, c)| Dynamic::from(p.modes.wrap(c)))
-                .collect::<Array>())
+        |p: &mut ManeuverPlan, times: Dynamic| {
+            let history = p.plan().history(&times_arg(&times)?);
+            Ok(history.into_iter().map(|(_, c)| Dynamic::from(p.modes.wrap(c))).collect::<Array>())
         }
     );
     reg!(
@@ -470,203 +525,157 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "states",
         ["plan: ManeuverPlan", "times: array|Map", "array"],
         "The controlled trajectory of the linear model x(t) = Psi(t) c(t) on times: array of Vec.",
-        |p: &mut PlanScript, times: Dynamic| {
-            let ts = times_arg(&times)?;
-            let xs = p.plan.linear(p.modes.inner.as_ref(), &ts).script()?;
+        |p: &mut ManeuverPlan, times: Dynamic| {
+            let xs = p.plan().linear(p.modes.inner.as_ref(), &times_arg(&times)?).script()?;
             Ok(xs.iter().map(|s| vec_of(&s.x)).collect::<Array>())
         }
     );
-    reg!(engine, "apply", ["plan: ManeuverPlan", "chief: Kepler", "options: Map", "map"],
-        "Apply the burns from x(from) = Psi(from) c0 in the linear model and in nonlinear two-body (or J2, as the chief) dynamics.
-/// Options: from (default the epoch), to (default last burn + one period), points (400). Returns #{ times, linear, nonlinear, residual (final nonlinear - linear), position_residual, velocity_residual, max_position_error }.",
-        |p: &mut PlanScript, chief: KeplerChief, map: Map| {
+    reg!(
+        engine,
+        "apply",
+        ["plan: ManeuverPlan", "chief: Kepler", "options: Map", "map"],
+        APPLY_KEPLER_DOC,
+        |p: &mut ManeuverPlan, chief: KeplerChief, map: Map| {
             let (from, to, times) = apply_span(p, &map, &[])?;
             let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
             let x0 = chief.state_at(from).script()?;
             let modes = p.modes.inner.as_ref();
             let applied = if chief.j2 {
-                let model = LvlhNonlinear::new(J2Gravity::of_body(&chief.body), x0, from, to, opts).script()?;
-                p.plan.apply(modes, &model, from, to, &times)
+                let model = LvlhNonlinear::new(J2Gravity::of_body(&chief.body), x0, from, to, opts)
+                    .script()?;
+                p.plan().apply(modes, &model, from, to, &times)
             } else {
-                let model = LvlhNonlinear::new(TwoBody::new(chief.body.mu), x0, from, to, opts).script()?;
-                p.plan.apply(modes, &model, from, to, &times)
+                let model =
+                    LvlhNonlinear::new(TwoBody::new(chief.body.mu), x0, from, to, opts).script()?;
+                p.plan().apply(modes, &model, from, to, &times)
             }
             .script()?;
             Ok(applied_map(&applied))
-        });
-    reg!(engine, "apply", ["plan: ManeuverPlan", "system: Cr3bp", "target: Vec", "options: Map", "map"],
-        "Apply the burns in the nonlinear CR3BP about a target whose rotating-frame state at `from` is `target`.
-/// Options: from (default the epoch), to, points (as for Kepler chiefs), frame (\"rotating\" default, or \"lvlh\": the modes' relative-state frame).",
-        |p: &mut PlanScript, system: Cr3bpModel, target: Dynamic, map: Map| {
+        }
+    );
+    reg!(
+        engine,
+        "apply",
+        ["plan: ManeuverPlan", "system: Cr3bp", "target: Vec", "options: Map", "map"],
+        APPLY_CR3BP_DOC,
+        |p: &mut ManeuverPlan, system: Cr3bpModel, target: Dynamic, map: Map| {
             let (from, to, times) = apply_span(p, &map, &["frame"])?;
             let o = Options::new(&map, &["from", "to", "points", "frame"])?;
             let frame = match o.string_or("frame", "rotating")?.as_str() {
                 "rotating" => Cr3bpFrame::Rotating,
                 "lvlh" | "LVLH" => Cr3bpFrame::Lvlh,
-                other => return Err(runtime_error(format!("frame \"{other}\" must be \"rotating\" or \"lvlh\""))),
+                other => {
+                    let why = format!("frame \"{other}\" must be \"rotating\" or \"lvlh\"");
+                    return Err(runtime_error(why));
+                }
             };
             let target0 = six(&target, "target")?;
-            let model = Cr3bpNonlinear::new(system.mu(), target0, from, to, frame, IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL)).script()?;
-            let applied = p.plan.apply(p.modes.inner.as_ref(), &model, from, to, &times).script()?;
-            Ok(applied_map(&applied))
-        });
-    reg!(engine, "to_csv", ["plan: ManeuverPlan", "file: string", "string"],
-        "Write the burns as CSV (t, dv_x, dv_y, dv_z, dv, dc1..dc6) into the output folder; returns the path.",
-        session, |p: &mut PlanScript, file: &str| { session.write_output(file, "csv", p.plan.to_csv().as_bytes()) });
-    reg!(engine, "to_json", ["plan: ManeuverPlan", "file: string", "string"],
-        "Write the plan as JSON (burns, constants, total, warnings, and the optimiser's certificate) into the output folder.",
-        session, |p: &mut PlanScript, file: &str| {
-            let mut json = p.plan.to_json();
-            if let Some(c) = &p.certificate {
+            let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
+            let model =
+                Cr3bpNonlinear::new(system.mu(), target0, from, to, frame, opts).script()?;
+            let modes = p.modes.inner.as_ref();
+            Ok(applied_map(&p.plan().apply(modes, &model, from, to, &times).script()?))
+        }
+    );
+    reg!(
+        engine,
+        "to_csv",
+        ["plan: ManeuverPlan", "file: string", "string"],
+        TO_CSV_DOC,
+        session,
+        |p: &mut ManeuverPlan, file: &str| {
+            session.write_output(file, "csv", p.plan().to_csv().as_bytes())
+        }
+    );
+    reg!(
+        engine,
+        "to_json",
+        ["plan: ManeuverPlan", "file: string", "string"],
+        TO_JSON_DOC,
+        session,
+        |p: &mut ManeuverPlan, file: &str| {
+            let mut json = p.plan().to_json();
+            if let Solution::Impulsive(c) = &p.solution {
+                let active: Vec<f64> = c.active.iter().map(|&j| c.times[j]).collect();
                 json["certificate"] = serde_json::json!({
                     "cost_primal": c.cost_primal, "cost_dual": c.cost_dual, "gap": c.gap,
                     "eta": c.eta.iter().copied().collect::<Vec<f64>>(),
-                    "active_times": c.active.iter().map(|&j| c.times[j]).collect::<Vec<f64>>(),
-                    "eq63_residual": c.eq63_residual, "status": c.status, "iterations": c.iterations,
+                    "active_times": active,
+                    "eq63_residual": c.eq63_residual, "status": c.status,
+                    "iterations": c.iterations,
                 });
             }
-            if let Some(k) = p.condition {
-                json["condition"] = serde_json::json!(k);
+            if let Some(t) = p.two_burn() {
+                json["condition"] = serde_json::json!(t.condition);
             }
-            let text = serde_json::to_string_pretty(&json).map_err(|e| runtime_error(e.to_string()))?;
+            let text =
+                serde_json::to_string_pretty(&json).map_err(|e| runtime_error(e.to_string()))?;
             session.write_output(file, "json", text.as_bytes())
-        });
-    reg!(
-        engine,
-        "to_string",
-        ["plan: ManeuverPlan", "string"],
-        "The burns as a table.",
-        |p: &mut PlanScript| { Ok(p.to_string()) }
+        }
     );
     reg!(
         engine,
-        "to_debug",
+        to_string,
         ["plan: ManeuverPlan", "string"],
         "The burns as a table.",
-        |p: &mut PlanScript| { Ok(p.to_string()) }
+        |p: &mut ManeuverPlan| { Ok(p.to_string()) }
     );
+}
 
-    // LqrResult.
-    getter!(engine, "LqrResult", "times", "array", "Sample times.", |l: &mut LqrScript| {
-        Ok(floats(l.sol.times.iter().copied()))
-    });
-    getter!(
-        engine,
-        "LqrResult",
+/// The getters and methods of `LqrResult`.
+fn register_lqr(engine: &mut Engine) {
+    macro_rules! lqr_getter {
+        ($prop:literal, $ret:literal, $doc:literal, |$l:ident| $body:expr) => {
+            getter!(engine, "LqrResult", $prop, $ret, $doc, |$l: &mut LqrResult| $body);
+        };
+    }
+    lqr_getter!("times", "array", "Sample times.", |l| Ok(floats(l.sol.times.iter().copied())));
+    lqr_getter!(
         "dc",
         "array",
         "dc(t) = c(t) - c_ref on the samples: array of ModalConstants.",
-        |l: &mut LqrScript| {
-            Ok(l.sol.dc.iter().map(|d| Dynamic::from(l.modes.wrap(*d))).collect::<Array>())
-        }
+        |l| Ok(l.sol.dc.iter().map(|d| Dynamic::from(l.modes.wrap(*d))).collect::<Array>())
     );
-    getter!(
-        engine,
-        "LqrResult",
-        "u",
-        "array",
-        "Control acceleration on the samples: array of Vec.",
-        |l: &mut LqrScript| { Ok(l.sol.u.iter().map(vec_of).collect::<Array>()) }
-    );
-    getter!(
-        engine,
-        "LqrResult",
-        "terminal_cost",
-        "float",
-        "1/2 dc(tf)^T S dc(tf).",
-        |l: &mut LqrScript| { Ok(l.sol.terminal_cost) }
-    );
-    getter!(
-        engine,
-        "LqrResult",
-        "state_cost",
-        "float",
-        "1/2 int dc^T Q dc dt.",
-        |l: &mut LqrScript| { Ok(l.sol.state_cost) }
-    );
-    getter!(
-        engine,
-        "LqrResult",
-        "control_cost",
-        "float",
-        "1/2 int u^T R u dt.",
-        |l: &mut LqrScript| { Ok(l.sol.control_cost) }
-    );
-    getter!(
-        engine,
-        "LqrResult",
-        "total_cost",
-        "float",
-        "The simulated cost (Eq. 53).",
-        |l: &mut LqrScript| { Ok(l.sol.total_cost()) }
-    );
-    getter!(
-        engine,
-        "LqrResult",
-        "predicted_cost",
-        "float",
-        "1/2 dc0^T K(t0) dc0 from the Riccati solution.",
-        |l: &mut LqrScript| { Ok(l.sol.predicted_cost) }
-    );
-    getter!(engine, "LqrResult", "delta_v", "float", "int |u| dt.", |l: &mut LqrScript| {
-        Ok(l.sol.delta_v)
+    lqr_getter!("u", "array", "Control acceleration on the samples: array of Vec.", |l| {
+        Ok(l.sol.u.iter().map(vec_of).collect::<Array>())
     });
-    getter!(
-        engine,
-        "LqrResult",
-        "k0",
-        "Mat",
-        "The Riccati solution K(t0).",
-        |l: &mut LqrScript| { Ok(Matrix::from(&l.sol.k0)) }
-    );
+    lqr_getter!("terminal_cost", "float", "1/2 dc(tf)^T S dc(tf).", |l| Ok(l.sol.terminal_cost));
+    lqr_getter!("state_cost", "float", "1/2 int dc^T Q dc dt.", |l| Ok(l.sol.state_cost));
+    lqr_getter!("control_cost", "float", "1/2 int u^T R u dt.", |l| Ok(l.sol.control_cost));
+    lqr_getter!("total_cost", "float", "The simulated cost (Eq. 53).", |l| Ok(l.sol.total_cost()));
+    lqr_getter!("predicted_cost", "float", "1/2 dc0^T K(t0) dc0 from the Riccati solution.", |l| {
+        Ok(l.sol.predicted_cost)
+    });
+    lqr_getter!("delta_v", "float", "int |u| dt.", |l| Ok(l.sol.delta_v));
+    lqr_getter!("k0", "Mat", "The Riccati solution K(t0).", |l| Ok(Matrix::from(&l.sol.k0)));
     reg!(
         engine,
         "gain",
         ["lqr: LqrResult", "t: float", "Mat"],
         "K(t) of the backward Riccati solution (Eq. 55).",
-        |l: &mut LqrScript, t: Dynamic| {
-            Ok(Matrix::from(&l.sol.gain_at(number(&t, "t")?).script()?))
-        }
+        |l: &mut LqrResult, t: Dynamic| Ok(Matrix::from(
+            &l.sol.gain_at(number(&t, "t")?).script()?
+        ))
     );
     reg!(
         engine,
         "states",
         ["lqr: LqrResult", "array"],
         "The controlled x(t) = Psi(t) (c_ref + dc(t)) on the samples.",
-        |l: &mut LqrScript| {
-            l.sol
-                .times
-                .iter()
-                .zip(&l.sol.dc)
-                .map(|(&t, d)| Ok(vec_of(&(l.modes.inner.psi(t).script()? * (l.c_ref + d)))))
-                .collect::<RhaiResult<Array>>()
-        }
+        |l: &mut LqrResult| l.states(true)
     );
     reg!(
         engine,
         "reference",
         ["lqr: LqrResult", "array"],
         "The natural reference x_r(t) = Psi(t) c_ref on the samples.",
-        |l: &mut LqrScript| {
-            l.sol
-                .times
-                .iter()
-                .map(|&t| Ok(vec_of(&(l.modes.inner.psi(t).script()? * l.c_ref))))
-                .collect::<RhaiResult<Array>>()
-        }
+        |l: &mut LqrResult| l.states(false)
     );
     reg!(
         engine,
-        "to_string",
+        to_string,
         ["lqr: LqrResult", "string"],
         "Cost breakdown.",
-        |l: &mut LqrScript| { Ok(l.to_string()) }
-    );
-    reg!(
-        engine,
-        "to_debug",
-        ["lqr: LqrResult", "string"],
-        "Cost breakdown.",
-        |l: &mut LqrScript| { Ok(l.to_string()) }
+        |l: &mut LqrResult| { Ok(l.to_string()) }
     );
 }

@@ -12,24 +12,32 @@ use crate::plot::{
 use rhai::{Array, Dynamic, Engine, Map};
 use std::rc::Rc;
 
+const PLOT_DOC: &str = "\
+Write an SVG figure into the output folder and return its path.
+`plot(#{ file: \"fig.svg\", title: \"Drift\", x_label: \"y [km]\", y_label: \"x [km]\", \
+    equal: true,
+       series: [#{ label: \"mode 6\", x: xs, y: ys }], \
+    markers: [#{ x: [0], y: [0], shape: \"dot\" }] })`
+Figure options: file (required; a plain name inside the output folder, `.svg` added if missing),
+  kind (\"2d\" default, \"3d\", \"grid\"), title, x_label, y_label, z_label (3d), \
+    equal (same scale on all axes),
+  legend (default true), size: [w, h] px, x_range / y_range: [lo, hi] (2d), \
+    view: [elevation, azimuth] deg (3d),
+  series: [maps], markers: [maps], vlines: [x, ...] or [#{ x, style, color }, ...] (2d),
+  grid: [rows, cols] with panels: [maps of 2d figure options, without file/size/kind].
+Series: x, y (, z) as arrays or Vecs, or points: [[x, y], ...]; label, \
+    style (solid, dashed, dotted),
+  color (name or \"#rrggbb\"; default: the colour cycle), width (px, default 2).
+Markers: x, y (, z) or points; label, shape (dot, cross/x, plus, star, triangle, square), \
+    color (default black),
+  size (px, default 5).
+Non-finite points are dropped (lines break there); an empty or all-NaN series is an error.";
+
 /// Register `plot`.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
-    let s = session.clone();
-    reg!(engine, "plot", ["options: Map", "string"],
-        "Write an SVG figure into the output folder and return its path.
-/// `plot(#{ file: \"fig.svg\", title: \"Drift\", x_label: \"y [km]\", y_label: \"x [km]\", equal: true,
-///        series: [#{ label: \"mode 6\", x: xs, y: ys }], markers: [#{ x: [0], y: [0], shape: \"dot\" }] })`
-/// Figure options: file (required; a plain name inside the output folder, `.svg` added if missing),
-///   kind (\"2d\" default, \"3d\", \"grid\"), title, x_label, y_label, z_label (3d), equal (same scale on all axes),
-///   legend (default true), size: [w, h] px, x_range / y_range: [lo, hi] (2d), view: [elevation, azimuth] deg (3d),
-///   series: [maps], markers: [maps], vlines: [x, ...] or [#{ x, style, color }, ...] (2d),
-///   grid: [rows, cols] with panels: [maps of 2d figure options, without file/size/kind].
-/// Series: x, y (, z) as arrays or Vecs, or points: [[x, y], ...]; label, style (solid, dashed, dotted),
-///   color (name or \"#rrggbb\"; default: the colour cycle), width (px, default 2).
-/// Markers: x, y (, z) or points; label, shape (dot, cross/x, plus, star, triangle, square), color (default black),
-///   size (px, default 5).
-/// Non-finite points are dropped (lines break there); an empty or all-NaN series is an error.",
-        |options: Map| plot_map(&s, &options));
+    reg!(engine, "plot", ["options: Map", "string"], PLOT_DOC, session, |options: Map| {
+        plot_map(&session, &options)
+    });
 }
 
 const FIG2D_KEYS: &[&str] = &[
