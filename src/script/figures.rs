@@ -47,73 +47,65 @@ Options: `orbits` (1), `points` (400), `modes: [1, 3, 5, 6]` (default: every mod
     relative orbit Psi c in black), `plane: \"xy\"` or \"3d\", `title`, `equal` (true),
   `chief` (a star at the origin), `size: [w, h]`. Initial points are dots.";
 
+/// Register `name(value, file, options)` and `name(value, file)` (the default options).
+macro_rules! figure_fn {
+    ($engine:ident, $session:ident, $name:literal, $value:literal, $ty:ty, $doc:expr, $f:ident) => {
+        reg!(
+            $engine,
+            $name,
+            [$value, "file: string", "options: map", "string"],
+            $doc,
+            $session,
+            |v: $ty, file: &str, options: Map| $f(&$session, &v, file, &options)
+        );
+        reg!(
+            $engine,
+            $name,
+            [$value, "file: string", "string"],
+            concat!("`", $name, "` with the default options (see the three-argument form)."),
+            $session,
+            |v: $ty, file: &str| $f(&$session, &v, file, &Map::new())
+        );
+    };
+}
+
 /// Register `plot_orbit`, `plot_family`, `plot_constants` and `plot_modes`.
 pub fn register(engine: &mut Engine, session: &Rc<Session>) {
-    reg!(
+    figure_fn!(
         engine,
+        session,
         "plot_orbit",
-        ["orbit: Orbit", "file: string", "options: map", "string"],
+        "orbit: Orbit",
+        &mut Orbit,
         PLOT_ORBIT_DOC,
-        session,
-        |o: &mut Orbit, file: &str, options: Map| plot_orbit(&session, o, file, &options)
+        plot_orbit
     );
-    reg!(
+    figure_fn!(
         engine,
-        "plot_orbit",
-        ["orbit: Orbit", "file: string", "string"],
-        "Plot an orbit with the default options (see the three-argument form).",
         session,
-        |o: &mut Orbit, file: &str| plot_orbit(&session, o, file, &Map::new())
-    );
-    reg!(
-        engine,
         "plot_family",
-        ["family: Family", "file: string", "options: map", "string"],
+        "family: Family",
+        &mut Family,
         PLOT_FAMILY_DOC,
-        session,
-        |f: &mut Family, file: &str, options: Map| plot_family(&session, f, file, &options)
+        plot_family
     );
-    reg!(
+    figure_fn!(
         engine,
-        "plot_family",
-        ["family: Family", "file: string", "string"],
-        "Plot a family with the default options (see the three-argument form).",
         session,
-        |f: &mut Family, file: &str| plot_family(&session, f, file, &Map::new())
-    );
-    reg!(
-        engine,
         "plot_constants",
-        ["histories: ConstantsHistory|array", "file: string", "options: map", "string"],
+        "histories: ConstantsHistory|array",
+        Dynamic,
         PLOT_CONSTANTS_DOC,
-        session,
-        |histories: Dynamic, file: &str, options: Map| {
-            plot_constants(&session, &histories, file, &options)
-        }
+        plot_constants
     );
-    reg!(
+    figure_fn!(
         engine,
-        "plot_constants",
-        ["histories: ConstantsHistory|array", "file: string", "string"],
-        "B&S Fig. 10 with the default options.",
         session,
-        |histories: Dynamic, file: &str| plot_constants(&session, &histories, file, &Map::new())
-    );
-    reg!(
-        engine,
         "plot_modes",
-        ["modes: Modes", "file: string", "options: map", "string"],
+        "modes: Modes",
+        &mut Modes,
         PLOT_MODES_DOC,
-        session,
-        |m: &mut Modes, file: &str, options: Map| plot_modes(&session, m, file, &options)
-    );
-    reg!(
-        engine,
-        "plot_modes",
-        ["modes: Modes", "file: string", "string"],
-        "Plot the modes with the default options (see the three-argument form).",
-        session,
-        |m: &mut Modes, file: &str| plot_modes(&session, m, file, &Map::new())
+        plot_modes
     );
 }
 

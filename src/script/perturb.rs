@@ -17,6 +17,7 @@ use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::dynamics::j2::J2Gravity;
 use crate::astro::dynamics::twobody::TwoBody;
+use crate::astro::elements::oe_diff::TRUTH_TOL;
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
@@ -100,7 +101,11 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Consta
         return Err(runtime_error(format!("orbits = {orbits} must be in (0, 1000]")));
     }
     let points = o.count("points", 400, POINTS)?;
-    let tol = o.number_or("tol", if model == Model::Truth { 1e-13 } else { 1e-12 })?;
+    // The truth propagates chief and deputy at the truth tolerance; the other models
+    // integrate at the integrator's default.
+    let default_tol =
+        if model == Model::Truth { TRUTH_TOL } else { IntegrationOptions::default().rtol };
+    let tol = o.number_or("tol", default_tol)?;
     if !(tol > 0.0 && tol < 1e-3) {
         return Err(runtime_error(format!("tol = {tol} must be in (0, 1e-3)")));
     }
