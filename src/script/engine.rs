@@ -283,9 +283,11 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::modes::register(engine, session);
     super::periodic::register(engine, session);
     super::elements::register(engine, session);
+    super::transfer::register(engine, session);
     super::plot::register(engine, session);
     super::figures::register(engine, session);
     super::plan::register(engine, session);
+    super::lqr::register(engine, session);
     super::perturb::register(engine, session);
     register_checks(engine, session);
 }

@@ -15,10 +15,12 @@
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
-//! | [`plan`] | `plan_impulsive`, `two_burn(_scan)`, `lqr`: `ManeuverPlan`, `LqrResult` |
+//! | [`plan`] | `plan_impulsive`, `two_burn`, `two_burn_scan`: `ManeuverPlan` |
+//! | [`lqr`] | `modes.lqr(...)`: `LqrResult` (B&S Eq. 52-55) |
 //! | [`periodic`] | `em.halo/dro/lyapunov/family/correct`: `Orbit`, `Family`, `orbit.modes()` |
 //! | [`perturb`] | `chief.osculating(x0, #{...})`: `ConstantsHistory` (B&S Eq. 29-51), CSV |
-//! | [`elements`] | E&B elements: `Geometric`, `ElementSet`, `g.natural`, `g.shoot` -> `Transfer` |
+//! | [`elements`] | E&B geometric elements: `Geometric`, `ElementSet`, `g.natural` |
+//! | [`transfer`] | E&B single shooting: `g.shoot` -> `Transfer` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through [`crate::plot`] |
 //! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes` |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
@@ -122,6 +124,7 @@ pub mod engine;
 pub mod errors;
 pub mod figures;
 pub mod kepler;
+pub mod lqr;
 pub mod modes;
 pub mod options;
 pub mod periodic;
@@ -130,6 +133,7 @@ pub mod plan;
 pub mod plot;
 pub mod resolver;
 pub mod session;
+pub mod transfer;
 pub mod units;
 pub mod vecmat;
 

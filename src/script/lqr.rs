@@ -1,0 +1,185 @@
+//! B&S Section III.C in scripts: `modes.lqr(c0, c_ref, #{...})`, LQR in c-space (Eq. 52-55),
+//! and the `LqrResult` type. The numerics are [`crate::astro::control::lqr`].
+
+use super::convert::{floats, number, vector, Matrix, Vector};
+use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::modes::{six, Modes};
+use super::options::{Options, POINTS};
+use super::session::Session;
+use crate::astro::control::lqr::{lqr, LqrSolution, LqrWeights};
+use crate::astro::{Mat3, Mat6, Vec3, Vec6};
+use rhai::{Array, Dynamic, Engine, Map};
+use std::fmt;
+use std::rc::Rc;
+
+/// The script type `LqrResult`: the solution, the modes and the reference it tracks.
+#[derive(Clone)]
+pub struct LqrResult {
+    sol: Rc<LqrSolution>,
+    modes: Modes,
+    c_ref: Vec6,
+}
+
+impl LqrResult {
+    /// x(t) = Psi(t) (c_ref + dc(t)) on the samples, or the reference Psi(t) c_ref alone.
+    /// (The core's `LqrSolution` keeps neither c_ref nor the modes, so the map is here.)
+    fn states(&self, with_control: bool) -> RhaiResult<Array> {
+        let s = &self.sol;
+        s.times
+            .iter()
+            .zip(&s.dc)
+            .map(|(&t, dc)| {
+                let c = if with_control { self.c_ref + dc } else { self.c_ref };
+                Ok(vec_of(&(self.modes.inner.psi(t).script()? * c)))
+            })
+            .collect()
+    }
+}
+
+impl fmt::Display for LqrResult {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = &self.sol;
+        write!(
+            f,
+            "LqrResult: cost {:.6e} = {:.6e} terminal + {:.6e} state + {:.6e} control \
+             (Riccati prediction {:.6e}); |dc| {:.3e} -> {:.3e}; int |u| dt = {:.6e}",
+            s.total_cost(),
+            s.terminal_cost,
+            s.state_cost,
+            s.control_cost,
+            s.predicted_cost,
+            s.dc.first().map_or(0.0, |d| d.norm()),
+            s.dc.last().map_or(0.0, |d| d.norm()),
+            s.delta_v
+        )
+    }
+}
+
+fn vec_of<const N: usize>(x: &nalgebra::SVector<f64, N>) -> Dynamic {
+    Dynamic::from(Vector::from(x))
+}
+
+fn mat6_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat6> {
+    if let Ok(x) = number(value, what) {
+        return Ok(Mat6::identity() * x);
+    }
+    if let Some(m) = value.clone().try_cast::<Matrix>() {
+        if m.0.shape() == (6, 6) {
+            return Ok(Mat6::from_fn(|i, j| m.0[(i, j)]));
+        }
+        return Err(runtime_error(format!("{what} must be 6x6")));
+    }
+    let d = six(value, what)?;
+    Ok(Mat6::from_diagonal(&d))
+}
+
+fn mat3_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat3> {
+    if let Ok(x) = number(value, what) {
+        return Ok(Mat3::identity() * x);
+    }
+    if let Some(m) = value.clone().try_cast::<Matrix>() {
+        if m.0.shape() == (3, 3) {
+            return Ok(Mat3::from_fn(|i, j| m.0[(i, j)]));
+        }
+        return Err(runtime_error(format!("{what} must be 3x3")));
+    }
+    let d = vector(value, what)?;
+    if d.len() != 3 {
+        return Err(runtime_error(format!("{what}: a diagonal needs 3 numbers")));
+    }
+    Ok(Mat3::from_diagonal(&Vec3::new(d[0], d[1], d[2])))
+}
+
+const LQR_DOC: &str = "\
+B&S Eq. 52-55: LQR in c-space tracking the natural reference c_ref from c0 over [from, to].
+Options: `from`, `to` (required), `q`, `s` (number = multiple of I, 6 numbers = diagonal, or a \
+6x6 Mat; default q 0, s 0),
+`r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).";
+
+/// Register `lqr` and the `LqrResult` type.
+pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
+    engine.register_type_with_name::<LqrResult>("LqrResult");
+    reg!(
+        engine,
+        "lqr",
+        [
+            "modes: Modes",
+            "c0: ModalConstants|Vec",
+            "c_ref: ModalConstants|Vec",
+            "options: Map",
+            "LqrResult"
+        ],
+        LQR_DOC,
+        |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
+            let o = Options::new(&map, &["from", "to", "q", "r", "s", "samples"])?;
+            let q = o.get("q").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "q"))?;
+            let s = o.get("s").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "s"))?;
+            let r = mat3_weight(o.require("r", "(control weight)")?, "r")?;
+            let samples = o.count("samples", 401, POINTS)?;
+            let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_ref")?);
+            let (from, to) = (o.number("from")?, o.number("to")?);
+            let weights = LqrWeights { q, r, s };
+            let sol = lqr(m.inner.as_ref(), &c0, &c1, from, to, &weights, samples).script()?;
+            Ok(LqrResult { sol: Rc::new(sol), modes: m.clone(), c_ref: c1 })
+        }
+    );
+    register_result(engine);
+}
+
+/// The getters and methods of `LqrResult`.
+fn register_result(engine: &mut Engine) {
+    macro_rules! lqr_getter {
+        ($prop:literal, $ret:literal, $doc:literal, |$l:ident| $body:expr) => {
+            getter!(engine, "LqrResult", $prop, $ret, $doc, |$l: &mut LqrResult| $body);
+        };
+    }
+    lqr_getter!("times", "array", "Sample times.", |l| Ok(floats(l.sol.times.iter().copied())));
+    lqr_getter!(
+        "dc",
+        "array",
+        "dc(t) = c(t) - c_ref on the samples: array of ModalConstants.",
+        |l| Ok(l.sol.dc.iter().map(|d| Dynamic::from(l.modes.wrap(*d))).collect::<Array>())
+    );
+    lqr_getter!("u", "array", "Control acceleration on the samples: array of Vec.", |l| {
+        Ok(l.sol.u.iter().map(vec_of).collect::<Array>())
+    });
+    lqr_getter!("terminal_cost", "float", "1/2 dc(tf)^T S dc(tf).", |l| Ok(l.sol.terminal_cost));
+    lqr_getter!("state_cost", "float", "1/2 int dc^T Q dc dt.", |l| Ok(l.sol.state_cost));
+    lqr_getter!("control_cost", "float", "1/2 int u^T R u dt.", |l| Ok(l.sol.control_cost));
+    lqr_getter!("total_cost", "float", "The simulated cost (Eq. 53).", |l| Ok(l.sol.total_cost()));
+    lqr_getter!("predicted_cost", "float", "1/2 dc0^T K(t0) dc0 from the Riccati solution.", |l| {
+        Ok(l.sol.predicted_cost)
+    });
+    lqr_getter!("delta_v", "float", "int |u| dt.", |l| Ok(l.sol.delta_v));
+    lqr_getter!("k0", "Mat", "The Riccati solution K(t0).", |l| Ok(Matrix::from(&l.sol.k0)));
+    reg!(
+        engine,
+        "gain",
+        ["lqr: LqrResult", "t: float", "Mat"],
+        "K(t) of the backward Riccati solution (Eq. 55).",
+        |l: &mut LqrResult, t: Dynamic| Ok(Matrix::from(
+            &l.sol.gain_at(number(&t, "t")?).script()?
+        ))
+    );
+    reg!(
+        engine,
+        "states",
+        ["lqr: LqrResult", "array"],
+        "The controlled x(t) = Psi(t) (c_ref + dc(t)) on the samples.",
+        |l: &mut LqrResult| l.states(true)
+    );
+    reg!(
+        engine,
+        "reference",
+        ["lqr: LqrResult", "array"],
+        "The natural reference x_r(t) = Psi(t) c_ref on the samples.",
+        |l: &mut LqrResult| l.states(false)
+    );
+    reg!(
+        engine,
+        to_string,
+        ["lqr: LqrResult", "string"],
+        "Cost breakdown.",
+        |l: &mut LqrResult| { Ok(l.to_string()) }
+    );
+}
