@@ -15,4 +15,5 @@ mod kepler_core;
 mod kepler_modes;
 mod plot;
 mod script_basics;
+mod script_layer;
 mod scripts;

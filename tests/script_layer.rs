@@ -7,11 +7,9 @@ use relmo::script::session::Held;
 use relmo::script::{Relmo, ScriptError, Settings};
 use rhai::Scope;
 
+/// An engine for evaluations that fail or write nothing.
 fn engine() -> Relmo {
-    Relmo::new(Settings {
-        out_dir: std::env::temp_dir().join("relmo-script-layer"),
-        ..Settings::default()
-    })
+    Relmo::new(Settings::default())
 }
 
 fn error(code: &str) -> ScriptError {
@@ -82,9 +80,10 @@ fn clear_forgets_the_checks_every_cache_and_the_modules() {
 fn the_repl_clear_command_resets_the_session() {
     use std::io::Write;
     use std::process::{Command, Stdio};
+    let out = crate::common::scratch("script-layer-repl");
     let mut child = Command::new(env!("CARGO_BIN_EXE_relmo"))
         .args(["repl", "--out"])
-        .arg(std::env::temp_dir().join("relmo-script-layer-repl"))
+        .arg(&*out)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -162,25 +161,16 @@ fn vec_and_mat_sizes_are_capped_by_the_array_limit() {
 
 #[test]
 fn the_figure_recipes_take_domain_types() {
-    use relmo::astro::dynamics::cr3bp::Cr3bpModel;
+    use crate::common::{earth_moon, stable_l2_halo};
     use relmo::astro::periodic::corrector::CorrectorOptions;
     use relmo::astro::periodic::PeriodicOrbit;
     use relmo::figures::orbit::{orbit, OrbitFigure, View};
     use relmo::plot::render_svg;
     // The stable L2 halo of B&S (T = 9.504 d), corrected by the core, drawn without the
     // script layer.
-    let em = Cr3bpModel::by_name("earth-moon").unwrap();
-    let x0 = relmo::astro::Vec6::new(
-        1.070065584137696,
-        0.0,
-        0.201560570477268,
-        0.0,
-        -0.186035812031924,
-        0.0,
-    );
-    let halo =
-        PeriodicOrbit::correct_guess(em, &x0, 2.188611244561926, &CorrectorOptions::default())
-            .unwrap();
+    let (x0, period) = stable_l2_halo();
+    let corrector = CorrectorOptions::default();
+    let halo = PeriodicOrbit::correct_guess(earth_moon(), &x0, period, &corrector).unwrap();
     let xz = OrbitFigure { view: View::Plane(0, 2), points: 50, ..OrbitFigure::default() };
     let svg = render_svg(&orbit(&halo, &xz).unwrap()).unwrap();
     for text in ["x [LU]", "z [LU]", "L1, L2", "Moon", "epoch", "T = 9.5040 d"] {
@@ -190,8 +180,8 @@ fn the_figure_recipes_take_domain_types() {
 
 #[test]
 fn the_mode_figure_takes_its_axis_unit_from_the_modes_not_their_label() {
-    let dir = std::env::temp_dir().join("relmo-script-layer-units");
-    let relmo = Relmo::new(Settings { out_dir: dir.clone(), ..Settings::default() });
+    let dir = crate::common::scratch("script-layer-units");
+    let relmo = Relmo::new(Settings { out_dir: dir.to_path_buf(), ..Settings::default() });
     let chief = "let k = kepler(#{ a: 8600, e: 0.2, i: 0.4, f: 1 });";
     for (modes, unit) in [
         ("k.modes()", "[normalised]"),
