@@ -340,7 +340,7 @@ fn mode_choice_and_errors() {
     let rel = Cr3bpRelative::new(earth_moon().mu()).unwrap();
     let stm =
         GeometricElements::one_period(&rel, &h.state0, h.period, &Options::default()).unwrap();
-    let pairs = vec![(Complex::new(2.0, 0.0), relmo::astro::elements::geometric::CVec6::zeros())];
+    let pairs = vec![(Complex::new(2.0, 0.0), relmo::astro::linalg::CVec6::zeros())];
     let err = GeometricElements::from_eigenpairs(rel, h.period, stm, &pairs, ModeChoice::Default)
         .unwrap_err()
         .to_string();

@@ -67,6 +67,25 @@ impl Error {
     pub fn invalid(name: &'static str, reason: impl Into<String>) -> Self {
         Error::InvalidInput { name, reason: reason.into() }
     }
+
+    /// The same error with `context` ("Psi(t = 3.2)") put before its reason.
+    pub fn context(self, context: impl std::fmt::Display) -> Self {
+        match self {
+            Error::InvalidInput { name, reason } => {
+                Error::InvalidInput { name, reason: format!("{context}: {reason}") }
+            }
+            Error::Integration { t, reason } => {
+                Error::Integration { t, reason: format!("{context}: {reason}") }
+            }
+            Error::Singular { what, reason } => {
+                Error::Singular { what, reason: format!("{context}: {reason}") }
+            }
+            Error::Infeasible { what, reason } => {
+                Error::Infeasible { what, reason: format!("{context}: {reason}") }
+            }
+            other => other,
+        }
+    }
 }
 
 /// Reject NaN and infinities in an input parameter.

@@ -14,13 +14,9 @@
 
 use crate::astro::dynamics::Dynamics;
 use crate::astro::integrate::{propagate_stm, Options, StmTrajectory};
+use crate::astro::linalg::{CMat6, CVec6};
 use crate::astro::{Error, Mat6, Result, Vec6};
-use nalgebra::{Complex, SMatrix, SVector};
-
-/// A complex 6-vector.
-pub type CVec6 = SVector<Complex<f64>, 6>;
-/// A complex 6x6 matrix.
-pub type CMat6 = SMatrix<Complex<f64>, 6, 6>;
+use nalgebra::Complex;
 
 /// A chief orbit with period T whose STM can be propagated: the one periodic-chief interface.
 pub trait PeriodicChief {

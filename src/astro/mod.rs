@@ -23,19 +23,10 @@ pub mod floquet;
 pub mod frames;
 pub mod integrate;
 pub mod kepler;
+pub mod linalg;
 pub mod modes;
 pub mod periodic;
 pub mod perturb;
 
 pub use error::{Error, Result};
-
-use nalgebra::{SMatrix, SVector};
-
-/// A 3-vector (km, km/s, or nondimensional in the CR3BP).
-pub type Vec3 = SVector<f64, 3>;
-/// A 6-state (position, velocity).
-pub type Vec6 = SVector<f64, 6>;
-/// A 3x3 matrix.
-pub type Mat3 = SMatrix<f64, 3, 3>;
-/// A 6x6 matrix (STM, plant, fundamental-solution matrix).
-pub type Mat6 = SMatrix<f64, 6, 6>;
+pub use linalg::{Mat3, Mat6, Vec3, Vec6};

@@ -40,7 +40,8 @@ use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{propagate, solve, Options, Solution};
 use crate::astro::kepler::{eccentric_to_true, mean_to_eccentric, Elements};
-use crate::astro::modes::FundamentalSolutions;
+use crate::astro::linalg::split;
+use crate::astro::modes::{psi_solve, FundamentalSolutions};
 use crate::astro::{Error, Mat6, Result, Vec3, Vec6};
 use nalgebra::SVector;
 
@@ -181,18 +182,6 @@ impl KeplerReference {
     }
 }
 
-/// Solve Psi y = b (the Psi^-1 of Eq. 29-33) by LU, refusing a singular Psi.
-fn psi_solve(psi: &Mat6, b: &Vec6, t: f64) -> Result<Vec6> {
-    psi.lu().solve(b).ok_or_else(|| Error::Singular {
-        what: "fundamental-solution matrix",
-        reason: format!("Psi(t = {t}) could not be factorised"),
-    })
-}
-
-fn split(x: &Vec6) -> (Vec3, Vec3) {
-    (Vec3::new(x[0], x[1], x[2]), Vec3::new(x[3], x[4], x[5]))
-}
-
 /// Integrate `rhs` (which may fail) with [`solve`]; a failure of the right-hand side that made
 /// the solve fail is reported instead of the integrator's "non-finite" message.
 fn solve_fallible<const N: usize>(
@@ -279,10 +268,7 @@ impl<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?Sized> Osculating<
     pub fn omega(&self, t: f64, chief: &Vec6) -> Result<Mat6> {
         let psi = self.modes.psi(t)?;
         let d = self.plant_difference(t, chief)? * psi;
-        psi.lu().solve(&d).ok_or_else(|| Error::Singular {
-            what: "fundamental-solution matrix",
-            reason: format!("Psi(t = {t}) could not be factorised"),
-        })
+        psi_solve(&psi, &d, t)
     }
 
     /// B&S Eq. 30: c' = Psi^-1 ((A - A*) Psi c + B_x u), B_x = [0; I] (u in LVLH, km/s^2).

@@ -48,8 +48,9 @@
 //! reported in the warnings. On a coarse grid whose neighbours are genuinely separate burns
 //! (the T/16 grids of Tables 3-4) leave it off.
 
+use super::control_matrix;
 use super::plan::{Burn, ManeuverPlan};
-use super::{control_matrix, Mat63};
+use crate::astro::linalg::Mat63;
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Result, Vec3, Vec6};
 use clarabel::algebra::CscMatrix;

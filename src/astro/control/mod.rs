@@ -21,57 +21,17 @@ pub mod plan;
 pub mod shooting;
 pub mod two_burn;
 
+use crate::astro::linalg::{self, Mat63};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Result};
-use nalgebra::SMatrix;
-
-/// A 6x3 input matrix (B_c).
-pub type Mat63 = SMatrix<f64, 6, 3>;
-
-/// Condition number above which Psi(t) is treated as singular (as in [`crate::astro::modes::solve`]).
-const PSI_SINGULAR: f64 = 1e14;
 
 /// B&S Eq. 31/33: B_c(t) = Psi(t)^-1 [0; I], the change of c per unit impulse at t.
-///
-/// The singularity test must not depend on the units of c (a column scaling of Psi, e.g.
-/// Eq. 26's normalisation) nor on km vs km/s rows, so Psi is equilibrated first
-/// (E = R Psi C with unit column, then unit row norms) and the 1-norm condition number of E
-/// decides. Errors with [`Error::Singular`] when it exceeds 1e14.
+/// [`Error::Singular`] (with the condition number) when Psi(t) fails the core's conditioning
+/// rule ([`crate::astro::linalg`], independent of the units of c and of the rows).
 pub fn control_matrix<F: FundamentalSolutions + ?Sized>(modes: &F, t: f64) -> Result<Mat63> {
-    let psi = modes.psi(t)?;
-    let singular = |cond: f64| Error::Singular {
-        what: "fundamental-solution matrix",
-        reason: format!("Psi(t = {t}) has condition number {cond:.3e}; B_c(t) is undefined"),
-    };
-    let mut e = psi;
-    let mut col = [1.0; 6];
-    for (j, cj) in col.iter_mut().enumerate() {
-        let n = e.column(j).norm();
-        if !(n > 0.0 && n.is_finite()) {
-            return Err(singular(f64::INFINITY));
-        }
-        *cj = 1.0 / n;
-        e.column_mut(j).scale_mut(*cj);
-    }
-    let mut row = [1.0; 6];
-    for (i, ri) in row.iter_mut().enumerate() {
-        let n = e.row(i).norm();
-        if !(n > 0.0 && n.is_finite()) {
-            return Err(singular(f64::INFINITY));
-        }
-        *ri = 1.0 / n;
-        e.row_mut(i).scale_mut(*ri);
-    }
-    let inv = e.lu().try_inverse().ok_or_else(|| singular(f64::INFINITY))?;
-    let norm1 = |m: &crate::astro::Mat6| {
-        (0..6).map(|j| m.column(j).iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
-    };
-    let cond = norm1(&e) * norm1(&inv);
-    if !cond.is_finite() || cond > PSI_SINGULAR {
-        return Err(singular(cond));
-    }
-    // Psi^-1 = C E^-1 R, so B_c = C (E^-1 R)[:, 3..6].
-    Ok(Mat63::from_fn(|i, k| col[i] * inv[(i, 3 + k)] * row[3 + k]))
+    let inv = linalg::equilibrated_inverse(&modes.psi(t)?, "fundamental-solution matrix")
+        .map_err(|e| e.context(format!("Psi(t = {t}), so B_c(t) is undefined")))?;
+    Ok(inv.fixed_view::<6, 3>(0, 3).into_owned())
 }
 
 /// Candidate burn times: `points` equally spaced times on [from, to] (both ends included).

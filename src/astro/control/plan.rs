@@ -1,12 +1,13 @@
 //! A maneuver plan: impulsive burns, the piecewise-constant c(t) they produce (B&S Eq. 56),
 //! and the plan applied in the linear model x = Psi(t) c(t) and in a nonlinear model.
 
-use super::{control_matrix, Mat63};
+use super::control_matrix;
 use crate::astro::dynamics::cr3bp_relative::Cr3bpRelative;
 use crate::astro::dynamics::relative::GravityModel;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{propagate, Options, Solution};
+use crate::astro::linalg::Mat63;
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Result, Vec3, Vec6};
 use std::fmt::{self, Write as _};

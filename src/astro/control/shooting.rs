@@ -25,8 +25,10 @@
 use crate::astro::control::plan::{Burn, ManeuverPlan};
 use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, RelativeTrajectory, Vec12};
 use crate::astro::elements::geometric::{CenterPlane, ElementSet, GeometricElements, Nonsingular};
-use crate::astro::frames::cr3bp_lvlh::{skew, Cr3bpLvlh};
+use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
 use crate::astro::integrate::{solve, Options};
+use crate::astro::linalg;
+use crate::astro::linalg::skew;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::{DMatrix, DVector, SVector};
 use std::f64::consts::PI;
@@ -655,15 +657,12 @@ pub fn shoot(
             ));
         }
         let fv = DVector::from_column_slice(&f);
-        let dv = jac.lu().solve(&fv).ok_or_else(|| {
+        let dv = linalg::solve(&jac, &fv, "shooting Jacobian").map_err(|e| {
             fail(
-                Error::Singular {
-                    what: "shooting Jacobian",
-                    reason: format!(
-                        "DF is singular at iteration {iterations}: the constraints do not \
-                         depend independently on the free variables"
-                    ),
-                },
+                e.context(format!(
+                    "DF at iteration {iterations} (do the constraints depend independently on \
+                     the free variables?)"
+                )),
                 &history,
             )
         })?;

@@ -10,10 +10,13 @@
 //! step 1e-5 T). A timing error dt perturbs B_c by ~ n dt relative (n = 2 pi / T), so the
 //! solution moves by ~ kappa n dt: above kappa = [`ILL_CONDITIONED`] (1e3: a 1e-3 error of
 //! phase changes the answer by O(1)), or when one degree of phase changes the total by more
-//! than 10 %, the result carries a warning. Above kappa = 1e14 it is an error.
+//! than 10 %, the result carries a warning. kappa is this sensitivity measure (2-norm, rows
+//! equilibrated); whether the system is singular (an error) is decided, as for every solve of
+//! the core, by [`crate::astro::linalg`]'s conditioning rule.
 
+use super::control_matrix;
 use super::plan::{Burn, ManeuverPlan};
-use super::{control_matrix, Mat63};
+use crate::astro::linalg::{self, Mat63};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Mat6, Result, Vec3, Vec6};
 
@@ -33,9 +36,7 @@ pub struct TwoBurn {
 
 fn total_at<F: FundamentalSolutions + ?Sized>(modes: &F, dc: &Vec6, t1: f64, t2: f64) -> f64 {
     match (control_matrix(modes, t1), control_matrix(modes, t2)) {
-        (Ok(b1), Ok(b2)) => system(&b1, &b2)
-            .lu()
-            .solve(dc)
+        (Ok(b1), Ok(b2)) => linalg::solve(&system(&b1, &b2), dc, "two-burn geometry")
             .map_or(f64::NAN, |x| x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm()),
         _ => f64::NAN,
     }
@@ -65,7 +66,7 @@ fn condition(m: &Mat6) -> f64 {
 /// Two burns at t1 < t2 taking c0 to c_target.
 ///
 /// Errors: [`Error::InvalidInput`] unless t1 < t2 (finite); [`Error::Singular`] when the 6x6
-/// system is numerically singular (condition > 1e14).
+/// system is numerically singular ([`crate::astro::linalg`]).
 pub fn two_burn<F: FundamentalSolutions + ?Sized>(
     modes: &F,
     c0: &Vec6,
@@ -78,20 +79,10 @@ pub fn two_burn<F: FundamentalSolutions + ?Sized>(
     }
     let (b1, b2) = (control_matrix(modes, t1)?, control_matrix(modes, t2)?);
     let m = system(&b1, &b2);
-    let cond = condition(&m);
-    if !cond.is_finite() || cond > 1e14 {
-        return Err(Error::Singular {
-            what: "two-burn geometry",
-            reason: format!(
-                "[B_c(t1) B_c(t2)] at t1 = {t1}, t2 = {t2} has condition number {cond:.3e}"
-            ),
-        });
-    }
     let dc = c_target - c0;
-    let x = m.lu().solve(&dc).ok_or_else(|| Error::Singular {
-        what: "two-burn geometry",
-        reason: format!("[B_c(t1) B_c(t2)] at t1 = {t1}, t2 = {t2} could not be factorised"),
-    })?;
+    let x = linalg::solve(&m, &dc, "two-burn geometry")
+        .map_err(|e| e.context(format!("[B_c(t1) B_c(t2)] at t1 = {t1}, t2 = {t2}")))?;
+    let cond = condition(&m);
     let dv1 = Vec3::new(x[0], x[1], x[2]);
     let dv2 = Vec3::new(x[3], x[4], x[5]);
     let burns = vec![Burn { t: t1, dv: dv1, dc: b1 * dv1 }, Burn { t: t2, dv: dv2, dc: b2 * dv2 }];
@@ -149,13 +140,8 @@ pub fn two_burn_scan<F: FundamentalSolutions + ?Sized>(
         for j in i + 1..ts.len() {
             let m = system(&bs[i], &bs[j]);
             let cond = condition(&m);
-            let total = if cond.is_finite() && cond <= 1e14 {
-                m.lu()
-                    .solve(&dc)
-                    .map_or(f64::NAN, |x| x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm())
-            } else {
-                f64::NAN
-            };
+            let total = linalg::solve(&m, &dc, "two-burn geometry")
+                .map_or(f64::NAN, |x| x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm());
             out.push(PairCost { t1: ts[i], t2: ts[j], total_dv: total, condition: cond });
         }
     }

@@ -13,8 +13,9 @@
 
 use crate::astro::dynamics::cr3bp::Cr3bp;
 use crate::astro::dynamics::Dynamics;
-use crate::astro::frames::cr3bp_lvlh::{skew, Cr3bpLvlh};
+use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
 use crate::astro::integrate::{solve, Options, Solution};
+use crate::astro::linalg::skew;
 use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::SVector;
 

@@ -8,8 +8,9 @@
 //! the frame angular velocity and acceleration in LVLH components ([`Lvlh`]).
 
 use crate::astro::error::require_finite;
-use crate::astro::frames::lvlh::{skew, Lvlh};
+use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{solve, Options, Solution};
+use crate::astro::linalg::skew;
 use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::SVector;
 

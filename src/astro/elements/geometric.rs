@@ -48,12 +48,10 @@ use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, RelativeStmTrajector
 use crate::astro::floquet;
 use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
 use crate::astro::integrate::Options;
+use crate::astro::linalg::{self, CVec6};
 use crate::astro::periodic::PeriodicOrbit;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
-use nalgebra::{Complex, SMatrix, SVector};
-
-/// A complex 6-vector (an eigenvector of the monodromy).
-pub type CVec6 = SVector<Complex<f64>, 6>;
+use nalgebra::{Complex, SMatrix};
 
 /// A sign check closer to zero than this (the vectors are unit) is decided by the next axis.
 pub const SIGN_CHECK_TOLERANCE: f64 = 1e-9;
@@ -511,7 +509,7 @@ impl CenterPlane {
         let n_hat_dot = (ndot - n_hat * n_hat.dot(&ndot)) / nn;
         let r = Mat3::from_columns(&[n_hat, rr, ri]);
         let rdot = Mat3::from_columns(&[n_hat_dot, vr, vi]);
-        let r_inv = r.try_inverse().ok_or_else(|| degenerate_plane(nn))?;
+        let r_inv = linalg::inverse(&r, "center plane R = [n-hat r_r r_i] (E&B Eq. 41)")?;
         Ok(CenterPlane {
             t,
             target,

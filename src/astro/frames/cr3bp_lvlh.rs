@@ -19,15 +19,11 @@
 //!   inertial velocities r_2t-dot, r_1t-dot and r_21-dot = z-hat x r_21 on the right.
 
 use crate::astro::dynamics::cr3bp::Cr3bp;
+use crate::astro::linalg::skew;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
 /// z-hat, the angular velocity omega_{R/N} of the rotating frame (E&B Eq. 5).
 const Z: Vec3 = Vec3::new(0.0, 0.0, 1.0);
-
-/// Cross-product matrix [w x].
-pub(crate) fn skew(w: &Vec3) -> Mat3 {
-    Mat3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
-}
 
 /// The E&B LVLH frame of a target at one instant, with the kinematics of r_2t it is built from.
 /// All vectors in rotating-frame components.

@@ -13,6 +13,7 @@
 //!   omega_dot is the same seen inertially or in the frame (omega x omega = 0).
 
 use crate::astro::dynamics::relative::GravityModel;
+use crate::astro::linalg::{join, skew, split};
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
 /// The LVLH frame of a chief at one instant.
@@ -150,17 +151,4 @@ impl Lvlh {
         t.fixed_view_mut::<3, 3>(3, 0).copy_from(&(ct * skew(&self.omega)));
         t
     }
-}
-
-/// Cross-product matrix [w x], so [w x] u = w x u.
-pub fn skew(w: &Vec3) -> Mat3 {
-    Mat3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
-}
-
-fn split(x: &Vec6) -> (Vec3, Vec3) {
-    (Vec3::new(x[0], x[1], x[2]), Vec3::new(x[3], x[4], x[5]))
-}
-
-fn join(a: &Vec3, b: &Vec3) -> Vec6 {
-    Vec6::new(a.x, a.y, a.z, b.x, b.y, b.z)
 }

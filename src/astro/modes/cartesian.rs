@@ -27,6 +27,7 @@
 use super::kepler::{weights_for, KeplerRelative, KEPLER_KINDS};
 use super::FundamentalSolutions;
 use crate::astro::kepler::Elements;
+use crate::astro::linalg;
 use crate::astro::{Mat6, Result};
 
 /// The Cartesian Keplerian modes (unnormalised; see the module doc).
@@ -58,7 +59,7 @@ impl CartesianModes {
         let e0 = motion.elementary(t0)?;
         let e1 = motion.elementary(t0 + motion.period())?;
         // Row 0 of E0^-1 is the da functional (column 0 of the elementary matrix is da).
-        let inv = super::solve_matrix(&e0, &Mat6::identity(), "elementary matrix")?;
+        let inv = linalg::solve(&e0, &Mat6::identity(), "elementary matrix")?;
         let l = inv.row(0);
         let mut v = Mat6::zeros();
         v[(0, 0)] = 1.0;
@@ -72,7 +73,7 @@ impl CartesianModes {
         let v5 = (e1 - e0) * (inv * ey) / motion.period();
         v.set_column(4, &v5);
         let w = weights_for(&motion, &v)?;
-        let initial_inv = super::solve_matrix(&v, &Mat6::identity(), "Cartesian mode basis")?;
+        let initial_inv = linalg::solve(&v, &Mat6::identity(), "Cartesian mode basis")?;
         Ok(CartesianModes { motion, initial: v, w, initial_inv })
     }
 }
@@ -103,7 +104,7 @@ impl FundamentalSolutions for CartesianModes {
         if t == self.motion.t0 {
             Ok(self.initial_inv * x)
         } else {
-            super::solve(&self.psi(t)?, x, t)
+            super::psi_solve(&self.psi(t)?, x, t)
         }
     }
 }

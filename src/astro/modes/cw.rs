@@ -97,7 +97,7 @@ impl FundamentalSolutions for CwModes {
         if t == self.t0 {
             Ok(self.constants_at_epoch(x))
         } else {
-            super::solve(&self.psi(t)?, x, t)
+            super::psi_solve(&self.psi(t)?, x, t)
         }
     }
 }

@@ -23,10 +23,9 @@
 //!
 //! psi(tau) = P(tau mod T) eta(tau): one period of the STM serves any number of orbits.
 
-use crate::astro::floquet::{
-    eigenvalues, eigenvector, monodromy, CVec6, LyapunovFloquet, PeriodicChief,
-};
+use crate::astro::floquet::{eigenvalues, eigenvector, monodromy, LyapunovFloquet, PeriodicChief};
 use crate::astro::integrate::Options;
+use crate::astro::linalg::{self, CVec6};
 use crate::astro::modes::{FundamentalSolutions, ModeKind};
 use crate::astro::{Error, Mat6, Result, Vec6};
 use nalgebra::Complex;
@@ -233,10 +232,7 @@ impl FloquetModes {
             blocks[col / 2] = Block::Saddle(ls.ln() / period, lu.ln() / period);
             col += 2;
         }
-        let basis_inverse = basis.try_inverse().ok_or_else(|| Error::Singular {
-            what: "Floquet modal basis",
-            reason: "[V] (Eq. 43) is not invertible".into(),
-        })?;
+        let basis_inverse = linalg::inverse(&basis, "Floquet modal basis [V] (Eq. 43)")?;
         let mut l = Mat6::zeros();
         for (b, blk) in blocks.iter().enumerate() {
             l.fixed_view_mut::<2, 2>(2 * b, 2 * b).copy_from(&blk.generator());
@@ -331,6 +327,6 @@ impl FundamentalSolutions for FloquetModes {
         if t == self.epoch() {
             return Ok(self.basis_inverse * x);
         }
-        crate::astro::modes::solve(&self.psi(t)?, x, t)
+        crate::astro::modes::psi_solve(&self.psi(t)?, x, t)
     }
 }

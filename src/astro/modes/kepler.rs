@@ -54,6 +54,7 @@
 
 use super::{FundamentalSolutions, ModeKind};
 use crate::astro::kepler::Elements;
+use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
 use std::f64::consts::FRAC_PI_2;
 
@@ -301,8 +302,8 @@ impl SphericalModes {
         }
         let v = Self::basis(&motion);
         let initial = v;
-        let w = super::solve_matrix(&motion.elementary(t0)?, &initial, "spherical-mode weights")?;
-        let initial_inv = super::solve_matrix(&initial, &Mat6::identity(), "spherical mode basis")?;
+        let w = linalg::solve(&motion.elementary(t0)?, &initial, "spherical-mode weights")?;
+        let initial_inv = linalg::solve(&initial, &Mat6::identity(), "spherical mode basis")?;
         Ok(SphericalModes { motion, initial, w, initial_inv })
     }
 
@@ -408,12 +409,12 @@ impl FundamentalSolutions for SphericalModes {
         if t == self.motion.t0 {
             Ok(self.initial_inv * x)
         } else {
-            super::solve(&self.psi(t)?, x, t)
+            super::psi_solve(&self.psi(t)?, x, t)
         }
     }
 }
 
 /// A Keplerian mode set as elementary(t) W, for other bases on the same motion.
 pub(super) fn weights_for(motion: &KeplerRelative, initial: &Mat6) -> Result<Mat6> {
-    super::solve_matrix(&motion.elementary(motion.t0)?, initial, "mode weights")
+    linalg::solve(&motion.elementary(motion.t0)?, initial, "mode weights")
 }

@@ -20,7 +20,9 @@
 //! | `floquet.rs` | numerical Floquet modes of a CR3BP periodic orbit (Eq. 35-46) |
 //! | `sweep.rs` | design sweeps with re-scaling and the t0 / T/2 markers (Fig. 7-9) |
 
+use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
+use nalgebra::SMatrix;
 
 pub mod cartesian;
 pub mod cw;
@@ -86,7 +88,7 @@ pub trait FundamentalSolutions {
 
     /// Modal constants c of the relative state x at time t: Psi(t) c = x.
     fn constants(&self, x: &Vec6, t: f64) -> Result<Vec6> {
-        solve(&self.psi(t)?, x, t)
+        psi_solve(&self.psi(t)?, x, t)
     }
 
     /// The relative state x(t) = Psi(t) c.
@@ -95,30 +97,15 @@ pub trait FundamentalSolutions {
     }
 }
 
-/// Solve Psi c = x, refusing a singular fundamental matrix with its condition number.
-pub fn solve(psi: &Mat6, x: &Vec6, t: f64) -> Result<Vec6> {
-    let sv = psi.singular_values();
-    let cond = sv.max() / sv.min();
-    if !cond.is_finite() || cond > 1e14 {
-        return Err(Error::Singular {
-            what: "fundamental-solution matrix",
-            reason: format!(
-                "Psi(t = {t}) has condition number {cond:.3e}; the modes are not independent"
-            ),
-        });
-    }
-    psi.lu().solve(x).ok_or_else(|| Error::Singular {
-        what: "fundamental-solution matrix",
-        reason: format!("Psi(t = {t}) could not be factorised"),
-    })
-}
-
-/// Solve A X = B for a 6x6 X (a basis change), refusing a singular A.
-pub fn solve_matrix(a: &Mat6, b: &Mat6, what: &'static str) -> Result<Mat6> {
-    a.lu().solve(b).filter(|x| x.iter().all(|v| v.is_finite())).ok_or_else(|| Error::Singular {
-        what,
-        reason: "the matrix could not be factorised".into(),
-    })
+/// Psi(t)^-1 b (modal constants of a state, or of the columns of a matrix), by the core's
+/// checked solve ([`crate::astro::linalg`]): a singular Psi means the modes are not independent.
+pub fn psi_solve<const M: usize>(
+    psi: &Mat6,
+    b: &SMatrix<f64, 6, M>,
+    t: f64,
+) -> Result<SMatrix<f64, 6, M>> {
+    linalg::solve(psi, b, "fundamental-solution matrix")
+        .map_err(|e| e.context(format!("Psi(t = {t})")))
 }
 
 /// Largest position norm of each mode over one period from the epoch, sampled on `samples`

@@ -19,6 +19,7 @@ use crate::astro::dynamics::Dynamics;
 use crate::astro::integrate::{
     propagate_stm, propagate_with_events, Direction, Options, StmTrajectory,
 };
+use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
 use nalgebra::{SMatrix, SVector};
 
@@ -114,10 +115,7 @@ impl Correction {
     /// x(-t) = G x(t) gives Phi(-t, 0) = G Phi(t, 0) G).
     pub fn monodromy_by_symmetry(&self) -> Result<Mat6> {
         let phi = self.half_stm();
-        let inv = phi.try_inverse().ok_or_else(|| Error::Singular {
-            what: "half-period STM",
-            reason: "not invertible".into(),
-        })?;
+        let inv = linalg::inverse(&phi, "half-period STM")?;
         let g = Mat6::from_diagonal(&Vec6::new(1.0, -1.0, 1.0, -1.0, 1.0, -1.0));
         Ok(g * inv * g * phi)
     }
@@ -260,12 +258,11 @@ pub fn correct(
         let mut a = SMatrix::<f64, 4, 4>::zeros();
         a.fixed_view_mut::<3, 4>(0, 0).copy_from(&j);
         a.set_row(3, &dc.transpose());
-        let du = a.lu().solve(&(-f)).ok_or_else(|| Error::Singular {
-            what: "corrector Newton matrix",
-            reason: format!(
-                "singular at u = ({:.6}, {:.6}, {:.6}, {:.6}) under {constraint:?}",
+        let du = linalg::solve(&a, &(-f), "corrector Newton matrix").map_err(|e| {
+            e.context(format!(
+                "at u = ({:.6}, {:.6}, {:.6}, {:.6}) under {constraint:?}",
                 u[0], u[1], u[2], u[3]
-            ),
+            ))
         })?;
         let step = du.amax();
         u += if step > opts.max_step { du * (opts.max_step / step) } else { du };
