@@ -5,7 +5,7 @@ use nalgebra::{DVector, SVector, Vector2, Vector4};
 use relmo::astro::dynamics::Dynamics;
 use relmo::astro::integrate::{
     propagate, propagate_stm, propagate_stm_with_events, propagate_with_events, solve,
-    solve_with_events, Direction, Options,
+    solve_with_events, Direction, Event, Options,
 };
 use relmo::astro::{Error, Mat6, Vec6};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -421,9 +421,7 @@ fn first_falling_crossing_of_cos_is_at_half_pi() {
         0.0,
         x0,
         10.0,
-        position,
-        Direction::Falling,
-        None,
+        Event { g: position, direction: Direction::Falling, stop_after: None },
         &opts(1e-12),
     )
     .unwrap();
@@ -447,9 +445,15 @@ fn first_falling_crossing_of_cos_is_at_half_pi() {
 fn stop_after_truncates_the_solution_at_the_event() {
     let x0 = Vector2::new(1.0, 0.0);
     let o = opts(1e-12);
-    let (sol, hits) =
-        solve_with_events(oscillator, 0.0, x0, 10.0, position, Direction::Falling, Some(1), &o)
-            .unwrap();
+    let (sol, hits) = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        10.0,
+        Event { g: position, direction: Direction::Falling, stop_after: Some(1) },
+        &o,
+    )
+    .unwrap();
     assert_eq!(hits.len(), 1);
     let te = hits[0].t;
     assert_eq!(sol.t1(), te);
@@ -463,15 +467,28 @@ fn stop_after_truncates_the_solution_at_the_event() {
     assert_eq!(sol.state_at(te).unwrap(), hits[0].state);
 
     // The second crossing of either kind is the rising one at 3 pi / 2.
-    let (sol, hits) =
-        solve_with_events(oscillator, 0.0, x0, 10.0, position, Direction::Either, Some(2), &o)
-            .unwrap();
+    let (sol, hits) = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        10.0,
+        Event { g: position, direction: Direction::Either, stop_after: Some(2) },
+        &o,
+    )
+    .unwrap();
     assert_eq!(hits.len(), 2);
     // Global error ~1e-12 at t = 4.7 (tolerance 1e-12).
     assert!((sol.t1() - 1.5 * PI).abs() < 5e-12);
     assert!((sol.final_state() - Vector2::new(0.0, 1.0)).norm() < 5e-12);
     // Some(0) is meaningless.
-    let r = solve_with_events(oscillator, 0.0, x0, 10.0, position, Direction::Either, Some(0), &o);
+    let r = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        10.0,
+        Event { g: position, direction: Direction::Either, stop_after: Some(0) },
+        &o,
+    );
     assert!(matches!(r, Err(Error::InvalidInput { .. })));
 }
 
@@ -481,7 +498,15 @@ fn direction_filters_the_crossings() {
     let o = opts(1e-12);
     let t1 = 4.0 * PI + 0.1;
     let times = |d| {
-        let (_, hits) = solve_with_events(oscillator, 0.0, x0, t1, position, d, None, &o).unwrap();
+        let (_, hits) = solve_with_events(
+            oscillator,
+            0.0,
+            x0,
+            t1,
+            Event { g: position, direction: d, stop_after: None },
+            &o,
+        )
+        .unwrap();
         hits.iter().map(|h| h.t).collect::<Vec<_>>()
     };
     let close = |a: Vec<f64>, b: &[f64]| {
@@ -503,9 +528,7 @@ fn a_zero_at_t0_is_not_a_crossing() {
         0.0,
         x0,
         4.0,
-        velocity,
-        Direction::Either,
-        None,
+        Event { g: velocity, direction: Direction::Either, stop_after: None },
         &opts(1e-12),
     )
     .unwrap();
@@ -519,16 +542,28 @@ fn events_work_backward_in_time() {
     // sign change along the integration).
     let x0 = Vector2::new(1.0, 0.0);
     let o = opts(1e-12);
-    let (sol, hits) =
-        solve_with_events(oscillator, 0.0, x0, -4.0, position, Direction::Falling, Some(1), &o)
-            .unwrap();
+    let (sol, hits) = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        -4.0,
+        Event { g: position, direction: Direction::Falling, stop_after: Some(1) },
+        &o,
+    )
+    .unwrap();
     assert!((hits[0].t + FRAC_PI_2).abs() < 1e-12, "{}", hits[0].t);
     assert_eq!(sol.t1(), hits[0].t);
     assert!((sol.state_at(-1.0).unwrap() - oscillator_exact(-1.0)).norm() < 1e-12);
     assert!(sol.state_at(-2.0).is_err());
-    let (_, rising) =
-        solve_with_events(oscillator, 0.0, x0, -4.0, position, Direction::Rising, None, &o)
-            .unwrap();
+    let (_, rising) = solve_with_events(
+        oscillator,
+        0.0,
+        x0,
+        -4.0,
+        Event { g: position, direction: Direction::Rising, stop_after: None },
+        &o,
+    )
+    .unwrap();
     assert!(rising.is_empty());
 }
 
@@ -540,9 +575,15 @@ fn stm_with_events_stops_at_the_half_period() {
     let x0 = kepler_periapsis(e);
     let o = opts(1e-12);
     let y = |_t: f64, x: &Vec6| x[1];
-    let (traj, hits) =
-        propagate_stm_with_events(&model, 0.0, x0, 5.0, y, Direction::Falling, Some(1), &o)
-            .unwrap();
+    let (traj, hits) = propagate_stm_with_events(
+        &model,
+        0.0,
+        x0,
+        5.0,
+        Event { g: y, direction: Direction::Falling, stop_after: Some(1) },
+        &o,
+    )
+    .unwrap();
     assert_eq!(hits.len(), 1);
     let te = hits[0].t;
     println!("half period: t - pi = {:.1e}", te - PI);
@@ -556,8 +597,15 @@ fn stm_with_events_stops_at_the_half_period() {
     let rel = (traj.final_stm() - direct.final_stm()).norm() / direct.final_stm().norm();
     assert!(rel < 1e-10, "STM at event vs direct {rel:e}");
 
-    let (sol, hits6) =
-        propagate_with_events(&model, 0.0, x0, 5.0, y, Direction::Falling, Some(1), &o).unwrap();
+    let (sol, hits6) = propagate_with_events(
+        &model,
+        0.0,
+        x0,
+        5.0,
+        Event { g: y, direction: Direction::Falling, stop_after: Some(1) },
+        &o,
+    )
+    .unwrap();
     println!("6-state half period: t - pi = {:.1e}", hits6[0].t - PI);
     // The 6-state solve takes longer steps (no STM components in the error norm): its position
     // error ~5e-12 over |ydot| = 0.4 at apoapsis gives 1.4e-11 in the event time.

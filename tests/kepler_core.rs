@@ -563,7 +563,7 @@ fn lvlh_vs_inertial<G: GravityModel + Dynamics>(model: &G, el: &Elements, orbits
     let mut worst: f64 = 0.0;
     for k in 1..=20 {
         let t = t1 * k as f64 / 20.0;
-        let xc = lvlh.chief_state_at(t).unwrap();
+        let xc = lvlh.state_at(t).unwrap();
         assert!(rel(&xc, &inertial.state_at(t).unwrap()) < 1e-11);
         let tt = Lvlh::from_chief(model, &xc).unwrap().relative_map();
         let mapped = tt * inertial.stm_at(t).unwrap() * t0inv;
@@ -663,7 +663,7 @@ fn kepler_and_j2_truths_agree_at_the_epoch_and_the_chief_follows_kepler() {
     let opts = Options::with_tol(TRUTH_TOL, TRUTH_TOL);
     let stm = propagate_lvlh_stm(&TwoBody::earth(), 0.0, &chief.to_state(MU), t1, &opts).unwrap();
     let ana = chief.propagate(MU, 0.3 * t1).unwrap().to_state(MU);
-    assert!((stm.chief_state_at(0.3 * t1).unwrap() - ana).fixed_rows::<3>(0).norm() < 1e-6);
+    assert!((stm.state_at(0.3 * t1).unwrap() - ana).fixed_rows::<3>(0).norm() < 1e-6);
     let j2 = J2Gravity::earth();
     let d = table1_delta();
     let truth = RelativeTruth::j2(j2, &chief, &d, t1, &opts).unwrap();

@@ -33,12 +33,15 @@
 //! times from the osculating true chief (B&S Sec. IV.B: "the fundamental solutions can always
 //! be re-initialized as needed"), mapping c across by x = Psi_old c_old = Psi_new c_new.
 
-use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm, GravityModel, LvlhStm};
+use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm, GravityModel};
 use crate::astro::dynamics::twobody::gravity_derivative;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
-use crate::astro::integrate::{propagate, solve, Options, Solution};
+use crate::astro::integrate::{
+    pack_stm, propagate, solve, unpack_state, unpack_stm, Options, Solution, StmState,
+    StmTrajectory,
+};
 use crate::astro::kepler::{eccentric_to_true, mean_to_eccentric, Elements};
 use crate::astro::linalg::split;
 use crate::astro::modes::{psi_solve, FundamentalSolutions};
@@ -47,8 +50,6 @@ use nalgebra::SVector;
 
 /// Chief inertial state (6) then the modal constants c (6): the state of Eq. 29 / 30.
 pub type VopState = SVector<f64, 12>;
-/// Chief inertial state (6) then int eps Omega (Eq. 50) column-major (36).
-pub type FirstOrderState = SVector<f64, 42>;
 /// A control acceleration u(t, x) in LVLH components (km/s^2), x the relative state.
 pub type Control<'a> = &'a dyn Fn(f64, &Vec6) -> Vec3;
 
@@ -362,21 +363,17 @@ impl<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?Sized> Osculating<
 
     /// B&S Eq. 49-50: int_t0^t eps Omega integrated alongside the true chief (42 states).
     pub fn first_order(&self, t1: f64, opts: &Options) -> Result<FirstOrderSolution> {
-        let mut y0 = FirstOrderState::zeros();
-        y0.fixed_rows_mut::<6>(0).copy_from(&self.chief0);
-        let rhs = |t: f64, y: &FirstOrderState| -> Result<FirstOrderState> {
-            let chief: Vec6 = y.fixed_rows::<6>(0).into_owned();
-            let om = self.omega(t, &chief)?;
-            let mut dy = FirstOrderState::zeros();
-            dy.fixed_rows_mut::<6>(0).copy_from(&gravity_derivative(self.gravity, &chief));
-            dy.as_mut_slice()[6..].copy_from_slice(om.as_slice());
-            Ok(dy)
+        // The packed layout of an STM trajectory: chief (6), then the integral column-major.
+        let y0 = pack_stm(&self.chief0, &Mat6::zeros());
+        let rhs = |t: f64, y: &StmState| -> Result<StmState> {
+            let chief = unpack_state(y);
+            Ok(pack_stm(&gravity_derivative(self.gravity, &chief), &self.omega(t, &chief)?))
         };
         Ok(FirstOrderSolution { solution: solve_fallible(rhs, self.t0(), y0, t1, opts)? })
     }
 
     /// The linear LVLH STM about the true chief (Phi' = A(t) Phi), t0 to t1.
-    pub fn stm(&self, t1: f64, opts: &Options) -> Result<LvlhStm> {
+    pub fn stm(&self, t1: f64, opts: &Options) -> Result<StmTrajectory> {
         propagate_lvlh_stm(self.gravity, self.t0(), &self.chief0, t1, opts)
     }
 }
@@ -415,14 +412,13 @@ impl VopSolution {
 #[derive(Debug, Clone)]
 pub struct FirstOrderSolution {
     /// The 42-state solution: chief (r, v), then int eps Omega column-major.
-    pub solution: Solution<FirstOrderState>,
+    pub solution: Solution<StmState>,
 }
 
 impl FirstOrderSolution {
     /// int_t0^t eps Omega (Eq. 50).
     pub fn integral_at(&self, t: f64) -> Result<Mat6> {
-        let y = self.solution.state_at(t)?;
-        Ok(Mat6::from_column_slice(&y.as_slice()[6..]))
+        Ok(unpack_stm(&self.solution.state_at(t)?))
     }
     /// Eq. 50: c(t) ~ (I + int eps Omega) c0.
     pub fn constants_at(&self, c0: &Vec6, t: f64) -> Result<Vec6> {
@@ -514,7 +510,7 @@ pub struct ConstantsHistory {
 enum Run<'a, G> {
     Vop(VopSolution),
     First(FirstOrderSolution, Vec6),
-    Stm(LvlhStm, Vec6),
+    Stm(StmTrajectory, Vec6),
     Truth(Truth<'a, G>),
 }
 
@@ -523,7 +519,7 @@ impl<G: GravityModel> Run<'_, G> {
         match self {
             Run::Vop(s) => s.chief_at(t),
             Run::First(s, _) => s.chief_at(t),
-            Run::Stm(s, _) => s.chief_state_at(t),
+            Run::Stm(s, _) => s.state_at(t),
             Run::Truth(s) => s.chief_at(t),
         }
     }

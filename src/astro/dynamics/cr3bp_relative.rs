@@ -4,7 +4,7 @@
 //!
 //! State layouts: 12-state = (target rotating-frame state x_t, q = (rho, rho')), q in LVLH
 //! components with rho' the derivative seen in the LVLH frame ([`Cr3bpLvlh`]);
-//! 42-state = (x_t, Phi column-major) with Phi(t, t0) the STM of q.
+//! the STM trajectory (x_t, Phi column-major, [`StmTrajectory`]) with Phi(t, t0) the STM of q.
 //!
 //! Reading of the OCR text (verified numerically, tests/cr3bp_core.rs): Eq. 17 prints
 //! q = [rho; rho], meaning q = [rho; rho'] (the LVLH-frame derivative); Eq. 18 prints
@@ -14,15 +14,15 @@
 use crate::astro::dynamics::cr3bp::Cr3bp;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
-use crate::astro::integrate::{solve, Options, Solution};
+use crate::astro::integrate::{
+    solve, solve_stm, unpack_state, unpack_stm, Options, Solution, StmState, StmTrajectory,
+};
 use crate::astro::linalg::skew;
 use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::SVector;
 
 /// 12-state: target rotating-frame state, then the LVLH relative state q.
 pub type Vec12 = SVector<f64, 12>;
-/// 42-state: target rotating-frame state, then the relative STM column-major.
-pub type Vec42 = SVector<f64, 42>;
 
 /// The E&B relative dynamics about a target governed by the CR3BP with mass ratio `mu`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,12 +101,11 @@ impl Cr3bpRelative {
 
     /// The 42-state right-hand side (target, then Phi column-major) of E&B Eq. 18,
     /// Phi' = A(target) Phi. Allocation-free.
-    pub fn stm_rhs(&self, _t: f64, x: &Vec42, dx: &mut Vec42) {
-        let target = x.fixed_rows::<6>(0).into_owned();
+    pub fn stm_rhs(&self, _t: f64, x: &StmState, dx: &mut StmState) {
+        let target = unpack_state(x);
         let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, &target);
         let a = Self::plant_in(&self.cr3bp, &f, &target);
-        let phi = Mat6::from_column_slice(x.fixed_rows::<36>(6).as_slice());
-        let dphi = a * phi;
+        let dphi = a * unpack_stm(x);
         dx.fixed_rows_mut::<6>(0).copy_from(&self.cr3bp.derivative(0.0, &target));
         dx.fixed_rows_mut::<36>(6).copy_from_slice(dphi.as_slice());
     }
@@ -136,13 +135,8 @@ impl Cr3bpRelative {
         target0: Vec6,
         t1: f64,
         opts: &Options,
-    ) -> Result<RelativeStmTrajectory> {
-        let mut x0 = Vec42::zeros();
-        x0.fixed_rows_mut::<6>(0).copy_from(&target0);
-        x0.fixed_rows_mut::<36>(6).copy_from_slice(Mat6::identity().as_slice());
-        let solution =
-            solve(|t, x: &Vec42, dx: &mut Vec42| self.stm_rhs(t, x, dx), t0, x0, t1, opts)?;
-        Ok(RelativeStmTrajectory { solution })
+    ) -> Result<StmTrajectory> {
+        solve_stm(|t, x: &StmState, dx| self.stm_rhs(t, x, dx), t0, &target0, t1, opts)
     }
 }
 
@@ -169,31 +163,5 @@ impl RelativeTrajectory {
     /// LVLH relative state at the final time.
     pub fn final_relative(&self) -> Vec6 {
         self.solution.final_state().fixed_rows::<6>(6).into_owned()
-    }
-}
-
-/// A solved target trajectory with the linear relative STM in the LVLH frame, dense in time.
-#[derive(Debug, Clone)]
-pub struct RelativeStmTrajectory {
-    /// The 42-state solution: target (6) then Phi column-major (36).
-    pub solution: Solution<Vec42>,
-}
-
-impl RelativeStmTrajectory {
-    /// Target rotating-frame state at t.
-    pub fn state_at(&self, t: f64) -> Result<Vec6> {
-        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
-    }
-    /// Relative STM Phi(t, t0) at t.
-    pub fn stm_at(&self, t: f64) -> Result<Mat6> {
-        Ok(Mat6::from_column_slice(self.solution.state_at(t)?.fixed_rows::<36>(6).as_slice()))
-    }
-    /// Target state at the final time.
-    pub fn final_state(&self) -> Vec6 {
-        self.solution.final_state().fixed_rows::<6>(0).into_owned()
-    }
-    /// Phi(t1, t0).
-    pub fn final_stm(&self) -> Mat6 {
-        Mat6::from_column_slice(self.solution.final_state().fixed_rows::<36>(6).as_slice())
     }
 }

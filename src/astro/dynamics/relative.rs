@@ -9,10 +9,9 @@
 
 use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
-use crate::astro::integrate::{solve, Options, Solution};
+use crate::astro::integrate::{solve_stm, unpack_stm, Options, StmState, StmTrajectory};
 use crate::astro::linalg::skew;
 use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
-use nalgebra::SVector;
 
 /// A chief gravity model: acceleration, gravity gradient and jerk at an inertial position
 /// (B&S Eq. 64-66). Implemented by [`super::twobody::TwoBody`] and [`super::j2::J2Gravity`].
@@ -59,39 +58,31 @@ pub fn plant_at<G: GravityModel + ?Sized>(model: &G, chief: &Vec6) -> Mat6 {
 
 /// Right-hand side of the 42-state system: chief (r, v) then Phi_lvlh column-major.
 /// Allocation-free (static nalgebra types only).
-pub fn lvlh_stm_rhs<G: GravityModel + ?Sized>(
-    model: &G,
-    x: &SVector<f64, 42>,
-    dx: &mut SVector<f64, 42>,
-) {
+pub fn lvlh_stm_rhs<G: GravityModel + ?Sized>(model: &G, x: &StmState, dx: &mut StmState) {
     let r = Vec3::new(x[0], x[1], x[2]);
     let v = Vec3::new(x[3], x[4], x[5]);
     let (a, g, j) = model.acceleration_gradient_jerk(&r, &v);
     let plant = plant_from_frame(&Lvlh::new_unchecked(&r, &v, &a, &j), &g);
-    let phi = Mat6::from_column_slice(&x.as_slice()[6..42]);
-    let dphi = plant * phi;
+    let dphi = plant * unpack_stm(x);
     dx[0] = v.x;
     dx[1] = v.y;
     dx[2] = v.z;
     dx[3] = a.x;
     dx[4] = a.y;
     dx[5] = a.z;
-    for c in 0..6 {
-        for rr in 0..6 {
-            dx[6 + 6 * c + rr] = dphi[(rr, c)];
-        }
-    }
+    dx.as_mut_slice()[6..].copy_from_slice(dphi.as_slice());
 }
 
 /// Propagate the chief under `model` together with the LVLH linear STM Phi_lvlh(t, t0)
-/// (Phi' = A(t) Phi, Phi(t0) = I) from t0 to t1.
+/// (Phi' = A(t) Phi, Phi(t0) = I) from t0 to t1: the trajectory's state is the chief's
+/// inertial state, its STM maps the LVLH relative state (rho, rho') from t0 to t.
 pub fn propagate_lvlh_stm<G: GravityModel + ?Sized>(
     model: &G,
     t0: f64,
     chief0: &Vec6,
     t1: f64,
     opts: &Options,
-) -> Result<LvlhStm> {
+) -> Result<StmTrajectory> {
     for k in 0..6 {
         require_finite("chief state", chief0[k])?;
     }
@@ -99,49 +90,5 @@ pub fn propagate_lvlh_stm<G: GravityModel + ?Sized>(
     require_finite("final time", t1)?;
     // Fail early with a clear error for a degenerate chief.
     Lvlh::from_chief(model, chief0)?;
-    let mut x0 = SVector::<f64, 42>::zeros();
-    x0.fixed_rows_mut::<6>(0).copy_from(chief0);
-    for k in 0..6 {
-        x0[6 + 7 * k] = 1.0;
-    }
-    let solution = solve(|_t, x, dx| lvlh_stm_rhs(model, x, dx), t0, x0, t1, opts)?;
-    Ok(LvlhStm { solution })
-}
-
-/// A chief trajectory with its LVLH linear STM Phi_lvlh(t, t0), dense in time.
-#[derive(Debug, Clone)]
-pub struct LvlhStm {
-    /// The 42-state solution: chief (r, v) then Phi column-major.
-    pub solution: Solution<SVector<f64, 42>>,
-}
-
-impl LvlhStm {
-    /// Epoch t0.
-    pub fn t0(&self) -> f64 {
-        self.solution.t0()
-    }
-    /// Final time t1.
-    pub fn t1(&self) -> f64 {
-        self.solution.t1()
-    }
-    /// Phi_lvlh(t, t0): maps the LVLH relative state (rho, rho') at t0 to t (linear dynamics).
-    pub fn stm_at(&self, t: f64) -> Result<Mat6> {
-        Ok(unpack_stm(&self.solution.state_at(t)?))
-    }
-    /// Chief inertial state at t.
-    pub fn chief_state_at(&self, t: f64) -> Result<Vec6> {
-        Ok(self.solution.state_at(t)?.fixed_rows::<6>(0).into_owned())
-    }
-    /// Phi_lvlh(t1, t0).
-    pub fn final_stm(&self) -> Mat6 {
-        unpack_stm(self.solution.final_state())
-    }
-    /// Chief inertial state at t1.
-    pub fn final_chief_state(&self) -> Vec6 {
-        self.solution.final_state().fixed_rows::<6>(0).into_owned()
-    }
-}
-
-fn unpack_stm(x: &SVector<f64, 42>) -> Mat6 {
-    Mat6::from_column_slice(&x.as_slice()[6..42])
+    solve_stm(|_t, x, dx| lvlh_stm_rhs(model, x, dx), t0, chief0, t1, opts)
 }

@@ -44,10 +44,10 @@
 //! instead, deterministically: for n-hat . o_h the order is o_h, o_r, o_theta; for a . o_theta it is
 //! o_theta, o_r, o_h. [`SignChecks`] records which axis decided.
 
-use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, RelativeStmTrajectory, Vec12};
+use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, Vec12};
 use crate::astro::floquet;
 use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
-use crate::astro::integrate::Options;
+use crate::astro::integrate::{Options, StmTrajectory};
 use crate::astro::linalg::{self, CVec6};
 use crate::astro::periodic::PeriodicOrbit;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
@@ -589,7 +589,7 @@ impl CenterPlane {
 pub struct GeometricElements {
     relative: Cr3bpRelative,
     period: f64,
-    stm: RelativeStmTrajectory,
+    stm: StmTrajectory,
     mode: OscillatoryMode,
     eigenvector0: CVec6,
     checks: SignChecks,
@@ -604,7 +604,7 @@ impl GeometricElements {
         target0: &Vec6,
         period: f64,
         opts: &Options,
-    ) -> Result<RelativeStmTrajectory> {
+    ) -> Result<StmTrajectory> {
         if !(period.is_finite() && period > 0.0) {
             return Err(Error::invalid("period", format!("T = {period} must be positive")));
         }
@@ -650,12 +650,11 @@ impl GeometricElements {
     pub fn from_eigenpairs(
         relative: Cr3bpRelative,
         period: f64,
-        stm: RelativeStmTrajectory,
+        stm: StmTrajectory,
         eigenpairs: &[(Complex<f64>, CVec6)],
         choice: ModeChoice,
     ) -> Result<Self> {
-        let target0 = *stm.solution.initial_state();
-        let target0 = target0.fixed_rows::<6>(0).into_owned();
+        let target0 = stm.initial_state();
         let frame0 = Cr3bpLvlh::new(&relative.cr3bp, &target0)?;
         let modes = oscillatory_modes(eigenpairs, &frame0);
         let multipliers: Vec<Complex<f64>> = eigenpairs.iter().map(|(l, _)| *l).collect();
@@ -704,7 +703,7 @@ impl GeometricElements {
         self.stm.final_stm()
     }
     /// The LVLH STM over one period.
-    pub fn stm(&self) -> &RelativeStmTrajectory {
+    pub fn stm(&self) -> &StmTrajectory {
         &self.stm
     }
 
@@ -740,9 +739,7 @@ impl GeometricElements {
     /// The center plane (E&B Eq. 41, 48) at t.
     pub fn center_plane(&self, t: f64) -> Result<CenterPlane> {
         let (k, tau) = self.reduce(t)?;
-        let x = self.stm.solution.state_at(tau)?;
-        let target = x.fixed_rows::<6>(0).into_owned();
-        let phi = Mat6::from_column_slice(x.fixed_rows::<36>(6).as_slice());
+        let (target, phi) = self.stm.state_and_stm_at(tau)?;
         let q = self.eigenvector0.map(|z| z * self.mode.multiplier.powi(k));
         let (re, im) = split(&q);
         CenterPlane::new(t, target, phi * re, phi * im)

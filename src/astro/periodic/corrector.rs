@@ -17,7 +17,7 @@
 use crate::astro::dynamics::cr3bp::Cr3bp;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::integrate::{
-    propagate_stm, propagate_with_events, Direction, Options, StmTrajectory,
+    propagate_stm, propagate_with_events, Direction, Event, Options, StmTrajectory,
 };
 use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
@@ -162,7 +162,14 @@ pub fn is_symmetric_start(x: &Vec6, tol: f64) -> bool {
 pub fn half_period(model: &Cr3bp, x0: &Vec6, t_max: f64, opts: &Options) -> Result<f64> {
     // Leaving y = 0 with ydot0 < 0, y first turns negative and returns rising; and vice versa.
     let dir = if x0[4] < 0.0 { Direction::Rising } else { Direction::Falling };
-    let (_, hits) = propagate_with_events(model, 0.0, *x0, t_max, |_, x| x[1], dir, Some(1), opts)?;
+    let (_, hits) = propagate_with_events(
+        model,
+        0.0,
+        *x0,
+        t_max,
+        Event::new(|_, x: &Vec6| x[1], dir).stop_after(1),
+        opts,
+    )?;
     hits.first().map(|h| h.t).ok_or_else(|| {
         Error::invalid(
             "periodic-orbit guess",
