@@ -5,9 +5,9 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use relmo::astro::floquet::monodromy;
 use relmo::astro::integrate::Options;
 use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
+use relmo::astro::monodromy::monodromy;
 use relmo::astro::periodic::corrector::{correct, Constraint, CorrectorOptions};
 use relmo::astro::periodic::families::{Branch, Family, FamilyOptions};
 use relmo::astro::periodic::PeriodicOrbit;

@@ -5,12 +5,11 @@
 
 use crate::common::{dros, earth_moon, l2_north_halos, table1_chief};
 use relmo::astro::dynamics::twobody::TwoBody;
-use relmo::astro::floquet::{
-    matrix_log, monodromy, LyapunovFloquet, NumericalChief, PeriodicChief,
-};
 use relmo::astro::integrate::{propagate_stm, Options};
 use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
 use relmo::astro::modes::{FundamentalSolutions, ModeKind};
+use relmo::astro::monodromy::logm::{matrix_log, LyapunovFloquet};
+use relmo::astro::monodromy::{monodromy, NumericalChief, PeriodicChief};
 use relmo::astro::periodic::corrector::{correct, Constraint, CorrectorOptions, Unknowns};
 use relmo::astro::periodic::families::{Family, FamilyOptions, Selector};
 use relmo::astro::periodic::PeriodicOrbit;

@@ -10,7 +10,7 @@
 //! | [`elements`] | relative element sets (orbit-element differences, E&B geometric elements) |
 //! | [`modes`] | fundamental solutions (CW, Keplerian, Floquet) behind one interface |
 //! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
-//! | [`floquet`] | monodromy, multipliers, eigenvectors, Lambda and P(t) of a periodic chief |
+//! | [`monodromy`] | monodromy of a periodic chief, its spectrum and classification, Lambda and P(t) |
 //! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
 //! | [`perturb`] | modal constants as osculating states: variation of parameters (J2), first-order expansion |
 
@@ -19,12 +19,12 @@ pub mod control;
 pub mod dynamics;
 pub mod elements;
 pub mod error;
-pub mod floquet;
 pub mod frames;
 pub mod integrate;
 pub mod kepler;
 pub mod linalg;
 pub mod modes;
+pub mod monodromy;
 pub mod periodic;
 pub mod perturb;
 

@@ -45,25 +45,16 @@
 //! o_theta, o_r, o_h. [`SignChecks`] records which axis decided.
 
 use crate::astro::dynamics::cr3bp_relative::{Cr3bpRelative, Vec12};
-use crate::astro::floquet;
 use crate::astro::frames::cr3bp_lvlh::Cr3bpLvlh;
 use crate::astro::integrate::{Options, StmTrajectory};
 use crate::astro::linalg::{self, CVec6};
+use crate::astro::monodromy::spectrum;
 use crate::astro::periodic::PeriodicOrbit;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::{Complex, SMatrix};
 
 /// A sign check closer to zero than this (the vectors are unit) is decided by the next axis.
 pub const SIGN_CHECK_TOLERANCE: f64 = 1e-9;
-
-/// A multiplier counts as on the unit circle when ||lambda| - 1| is below this.
-pub const UNIT_CIRCLE_TOLERANCE: f64 = 1e-6;
-
-/// Multipliers closer than this to +1 belong to the trivial (periodic-orbit) pair. The pair
-/// is a Jordan block, so an integration error delta of the monodromy splits it by about
-/// sqrt(delta): up to ~1e-4 at rtol 1e-13 (a complex pair at angle 8e-5 rad was seen for the
-/// 14.48 d halo).
-pub const TRIVIAL_TOLERANCE: f64 = 1e-3;
 
 /// Which oscillatory mode defines the center plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -113,23 +104,22 @@ impl OscillatoryMode {
     }
 }
 
-/// Keep the oscillatory eigenpairs of the LVLH monodromy: multipliers with ||lambda| - 1| <
-/// [`UNIT_CIRCLE_TOLERANCE`], Im lambda > 0 and away from the trivial pair at +1.
-/// `eigenpairs` are (multiplier, eigenvector) in LVLH components; `frame0` is the LVLH frame at
-/// the epoch (for the out-of-plane fraction in the rotating frame).
+/// The oscillatory eigenpairs of the LVLH monodromy: the center pairs of the classification
+/// ([`spectrum::classify`]), each by its Im > 0 member. `eigenpairs` are (multiplier,
+/// eigenvector) in LVLH components; `frame0` is the LVLH frame at the epoch (for the
+/// out-of-plane fraction in the rotating frame).
 pub fn oscillatory_modes(
     eigenpairs: &[(Complex<f64>, CVec6)],
     frame0: &Cr3bpLvlh,
 ) -> Vec<OscillatoryMode> {
     let ct = frame0.rotation().transpose();
+    let multipliers: Vec<Complex<f64>> = eigenpairs.iter().map(|(l, _)| *l).collect();
+    let spectrum = spectrum::classify(&multipliers);
     let mut modes: Vec<OscillatoryMode> = eigenpairs
         .iter()
-        .filter(|(l, _)| {
-            (l.norm() - 1.0).abs() < UNIT_CIRCLE_TOLERANCE
-                && l.im > 0.0
-                && (l - Complex::new(1.0, 0.0)).norm() > TRIVIAL_TOLERANCE
-        })
-        .map(|(l, v)| {
+        .enumerate()
+        .filter(|(i, _)| spectrum.is_center_member(*i))
+        .map(|(_, (l, v))| {
             let re = ct * Vec3::new(v[0].re, v[1].re, v[2].re);
             let im = ct * Vec3::new(v[0].im, v[1].im, v[2].im);
             let total = re.norm_squared() + im.norm_squared();
@@ -620,23 +610,21 @@ impl GeometricElements {
 
     /// The element set of a corrected periodic orbit (epoch t = 0 at `orbit.state0`): the
     /// LVLH monodromy over one period (E&B Eq. 18-19, rtol = atol = [`Self::STM_TOLERANCE`]),
-    /// its multipliers and eigenvectors ([`floquet::eigenvalues`], [`floquet::eigenvector`]),
+    /// its multipliers and eigenvectors ([`spectrum::eigenvalues`], [`spectrum::eigenvector`]),
     /// the oscillatory mode chosen by `choice`, normalised by E&B Eq. 26-31.
     pub fn new(orbit: &PeriodicOrbit, choice: ModeChoice) -> Result<Self> {
         let relative = Cr3bpRelative { cr3bp: orbit.model.dynamics };
         let opts = Options::with_tol(Self::STM_TOLERANCE, Self::STM_TOLERANCE);
         let stm = Self::one_period(&relative, &orbit.state0, orbit.period, &opts)?;
         let m = stm.final_stm();
-        let multipliers = floquet::eigenvalues(&m)?;
+        let multipliers = spectrum::eigenvalues(&m)?;
+        let classes = spectrum::classify(&multipliers);
         let mut pairs = Vec::new();
-        for l in multipliers {
-            // Only the candidates of an oscillatory mode need eigenvectors (not the trivial
-            // Jordan pair at +1, where inverse iteration is inaccurate).
-            if (l.norm() - 1.0).abs() < UNIT_CIRCLE_TOLERANCE
-                && l.im > 0.0
-                && (l - Complex::new(1.0, 0.0)).norm() > TRIVIAL_TOLERANCE
-            {
-                pairs.push((l, floquet::eigenvector(&m, l)?));
+        for (i, l) in multipliers.into_iter().enumerate() {
+            // Only the oscillatory modes need eigenvectors (not the trivial Jordan pair at +1,
+            // where inverse iteration is inaccurate).
+            if classes.is_center_member(i) {
+                pairs.push((l, spectrum::eigenvector(&m, l)?));
             } else {
                 pairs.push((l, CVec6::zeros()));
             }
@@ -832,6 +820,26 @@ mod tests {
         assert!((Vec3::new(re[0], re[1], re[2]).norm() - 1.0).abs() < 1e-14);
         assert!(re.dot(&im).abs() < 1e-14);
         assert!(re.norm() >= im.norm());
+    }
+
+    #[test]
+    fn a_split_trivial_pair_is_not_an_oscillatory_mode() {
+        // The unstable 4.8 d DRO (saddle and flip pairs only) with its trivial pair split into
+        // a complex pair 1.15e-3 from +1 by the integration error: no oscillatory mode (the
+        // former filter, 1e-3 from +1 on the unit circle, returned the split pair).
+        let cr3bp = crate::astro::dynamics::cr3bp::Cr3bp::new(0.012150585609624).unwrap();
+        let frame0 = Cr3bpLvlh::new(&cr3bp, &Vec6::new(0.9, 0.0, 0.05, 0.0, 0.3, 0.0)).unwrap();
+        let ev = [
+            (416.44996554958703, 0.0),
+            (0.9999999944159896, 0.001154072891276347),
+            (0.9999999944159896, -0.001154072891276347),
+            (0.002401250620156656, 0.0),
+            (-51.97000729957065, 0.0),
+            (-0.019241867608273525, 0.0),
+        ];
+        let v = CVec6::from_element(Complex::new(1.0, 0.5));
+        let pairs: Vec<_> = ev.iter().map(|&(re, im)| (Complex::new(re, im), v)).collect();
+        assert!(oscillatory_modes(&pairs, &frame0).is_empty());
     }
 
     #[test]

@@ -23,10 +23,12 @@
 //!
 //! psi(tau) = P(tau mod T) eta(tau): one period of the STM serves any number of orbits.
 
-use crate::astro::floquet::{eigenvalues, eigenvector, monodromy, LyapunovFloquet, PeriodicChief};
 use crate::astro::integrate::Options;
 use crate::astro::linalg::{self, CVec6};
 use crate::astro::modes::{FundamentalSolutions, ModeKind};
+use crate::astro::monodromy::logm::LyapunovFloquet;
+use crate::astro::monodromy::spectrum::{classify, eigenvalues, eigenvector};
+use crate::astro::monodromy::{monodromy, PeriodicChief};
 use crate::astro::{Error, Mat6, Result, Vec6};
 use nalgebra::Complex;
 
@@ -105,9 +107,10 @@ fn c(x: f64) -> Complex<f64> {
 }
 
 impl FloquetModes {
-    /// Decompose the chief's monodromy (see the module doc). Errors when the monodromy has a
-    /// multiplier on the negative real axis, a complex-unstable quartet, or more than two unit
-    /// multipliers (a Keplerian chief: use [`LyapunovFloquet::from_log`]).
+    /// Decompose the chief's monodromy (see the module doc), its multipliers classified by
+    /// [`classify`]. Errors (for now) when the monodromy has more than two unit multipliers (a
+    /// Keplerian chief: use [`LyapunovFloquet::from_log`]), a flip pair on the negative real
+    /// axis or a complex-unstable quartet.
     pub fn new<C: PeriodicChief + ?Sized>(chief: &C, opts: &FloquetOptions) -> Result<Self> {
         if opts.v1_sign != 1.0 && opts.v1_sign != -1.0 {
             return Err(Error::invalid("v1 sign", format!("{} must be +1 or -1", opts.v1_sign)));
@@ -116,52 +119,33 @@ impl FloquetModes {
         let m = mono.matrix;
         let period = mono.period;
         let ev = eigenvalues(&m)?;
-        let mut idx: Vec<usize> = (0..6).collect();
-        idx.sort_by(|&i, &j| (ev[i] - 1.0).norm().total_cmp(&(ev[j] - 1.0).norm()));
-        let trivial = [ev[idx[0]], ev[idx[1]]];
-        let rest: Vec<Complex<f64>> = idx[2..].iter().map(|&i| ev[i]).collect();
-        if rest.iter().filter(|z| (*z - 1.0).norm() < 1e-4).count() >= 2 {
-            return Err(Error::Singular {
-                what: "Floquet modes",
-                reason: "the monodromy has more than two unit multipliers (a Keplerian chief?): \
-                         use LyapunovFloquet::from_log for Lambda and P(t)"
-                    .into(),
-            });
+        let spectrum = classify(&ev);
+        let refuse = |reason: String| Error::Singular { what: "Floquet modes", reason };
+        if !spectrum.unit.is_empty() {
+            return Err(refuse(format!(
+                "the monodromy has more than two unit multipliers ({} within 1e-3 of +1 besides \
+                 the trivial pair; a Keplerian chief?): use LyapunovFloquet::from_log for \
+                 Lambda and P(t)",
+                spectrum.unit.len()
+            )));
         }
-        let mut centers: Vec<Complex<f64>> = Vec::new();
-        let mut reals: Vec<f64> = Vec::new();
-        for z in &rest {
-            let on_circle = (z.norm() - 1.0).abs() < 1e-6;
-            if on_circle && z.im.abs() > 1e-9 {
-                if z.im > 0.0 {
-                    centers.push(*z);
-                }
-            } else if z.im.abs() <= 1e-9 * z.norm().max(1.0) {
-                if z.re <= 0.0 {
-                    return Err(Error::Singular {
-                        what: "Floquet modes",
-                        reason: format!(
-                            "multiplier {:.6} on the negative real axis (period-doubling): no real Lambda",
-                            z.re
-                        ),
-                    });
-                }
-                reals.push(z.re);
-            } else {
-                return Err(Error::Singular {
-                    what: "Floquet modes",
-                    reason: format!("complex-unstable multiplier {z:.6}: not supported"),
-                });
-            }
+        if let Some((l, _)) = spectrum.flips.first() {
+            return Err(refuse(format!(
+                "multiplier {l:.6} on the negative real axis (a flip pair, period-doubling): \
+                 no real Lambda; Floquet modes of such orbits are not supported yet"
+            )));
         }
-        centers.sort_by(|a, b| b.arg().total_cmp(&a.arg()));
-        reals.sort_by(|a, b| a.total_cmp(b));
-        if 2 * centers.len() + reals.len() != 4 {
-            return Err(Error::Singular {
-                what: "Floquet modes",
-                reason: format!("could not pair the multipliers {rest:?}"),
-            });
+        if let Some(z) = spectrum.quartets.first() {
+            return Err(refuse(format!(
+                "complex-unstable multiplier {z:.6} (a quartet off the unit circle): Floquet \
+                 modes of such orbits are not supported yet"
+            )));
         }
+        if !spectrum.unpaired.is_empty() {
+            return Err(refuse(format!("could not pair the multipliers {ev:?}")));
+        }
+        let trivial = [spectrum.trivial[0], spectrum.trivial[1]];
+        let centers = &spectrum.centers;
 
         // Trivial pair: v1 along the flow, v2 from the bordered system (B&S Eq. 35, with T).
         let f = chief.rate0();
@@ -206,7 +190,7 @@ impl FloquetModes {
         let mut multipliers = [trivial[0], trivial[1], c(0.0), c(0.0), c(0.0), c(0.0)];
         let mut vecs = [CVec6::zeros(); 4];
         let mut col = 2;
-        for z in &centers {
+        for z in centers {
             let v = eigenvector(&m, *z)?;
             let (vr, vi) = (v.map(|x| x.re), v.map(|x| x.im));
             basis.set_column(col, &(vr * 2.0));
@@ -218,9 +202,7 @@ impl FloquetModes {
             vecs[col - 1] = v;
             col += 2;
         }
-        let n = reals.len();
-        for p in 0..n / 2 {
-            let (ls, lu) = (reals[p], reals[n - 1 - p]);
+        for &(ls, lu) in &spectrum.saddles {
             for (k, l) in [ls, lu].into_iter().enumerate() {
                 let v = eigenvector(&m, c(l))?;
                 basis.set_column(col + k, &v.map(|x| x.re));

@@ -10,8 +10,8 @@ use super::corrector::{correct, Constraint, Correction, CorrectorOptions, Unknow
 use super::{EpochRule, OrbitKind, PeriodicOrbit};
 use crate::astro::constants::{DAY, MOON};
 use crate::astro::dynamics::cr3bp::{Cr3bp, Cr3bpModel};
-use crate::astro::floquet;
 use crate::astro::integrate::StmTrajectory;
+use crate::astro::monodromy::spectrum;
 use crate::astro::{Error, Result, Vec6};
 use nalgebra::Complex;
 
@@ -35,9 +35,9 @@ pub struct FamilyMember {
     pub period: f64,
     /// Jacobi constant.
     pub jacobi: f64,
-    /// Stability indices nu = (lambda + 1/lambda) / 2 (see [`floquet::stability_indices`]).
+    /// Stability indices nu = (lambda + 1/lambda) / 2 (see [`spectrum::stability_indices`]).
     pub stability: [Complex<f64>; 2],
-    /// Center frequencies arg(lambda) / T of the non-trivial unit-circle multipliers,
+    /// Center frequencies arg(lambda) / T of the center pairs ([`spectrum::classify`]),
     /// decreasing (rad/TU).
     pub frequencies: Vec<f64>,
     /// Smallest distance to P2 (LU).
@@ -182,22 +182,6 @@ pub fn extremum(tr: &StmTrajectory, f: impl Fn(&Vec6) -> f64) -> Result<f64> {
     Ok(samples[best].1.max(fc).max(fd))
 }
 
-/// Center frequencies arg(lambda) / T (decreasing) of a monodromy: the unit-circle multipliers
-/// with Im > 0 other than the trivial pair (the two closest to 1).
-pub fn center_frequencies(m: &nalgebra::Matrix6<f64>, period: f64) -> Result<Vec<f64>> {
-    let ev = floquet::eigenvalues(m)?;
-    let mut idx: Vec<usize> = (0..6).collect();
-    idx.sort_by(|&i, &j| (ev[i] - 1.0).norm().total_cmp(&(ev[j] - 1.0).norm()));
-    let mut w: Vec<f64> = idx[2..]
-        .iter()
-        .map(|&i| ev[i])
-        .filter(|z| (z.norm() - 1.0).abs() < 1e-6 && z.im > 1e-9)
-        .map(|z| z.arg() / period)
-        .collect();
-    w.sort_by(|a, b| b.total_cmp(a));
-    Ok(w)
-}
-
 fn member_of(model: &Cr3bpModel, kind: OrbitKind, c: &Correction) -> Result<FamilyMember> {
     let m = c.monodromy_by_symmetry()?;
     let period = c.period();
@@ -220,8 +204,8 @@ fn member_of(model: &Cr3bpModel, kind: OrbitKind, c: &Correction) -> Result<Fami
         state0,
         period,
         jacobi: model.dynamics.jacobi(&a),
-        stability: floquet::stability_indices(&m),
-        frequencies: center_frequencies(&m, period)?,
+        stability: spectrum::stability_indices(&m),
+        frequencies: spectrum::classify(&spectrum::eigenvalues(&m)?).frequencies(period),
         perilune_radius: rp,
         amplitude,
     })

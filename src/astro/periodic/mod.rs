@@ -13,8 +13,9 @@ pub mod families;
 
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::dynamics::Dynamics;
-use crate::astro::floquet::{self, PeriodicChief};
 use crate::astro::integrate::{propagate, propagate_stm, Options, StmTrajectory};
+use crate::astro::monodromy::spectrum;
+use crate::astro::monodromy::PeriodicChief;
 use crate::astro::{Error, Mat6, Result, Vec6};
 use corrector::{Constraint, Correction, CorrectorOptions};
 use nalgebra::Complex;
@@ -123,14 +124,14 @@ impl PeriodicOrbit {
         self.model.dynamics.jacobi(&self.state0)
     }
 
-    /// The two stability indices nu = (lambda + 1/lambda) / 2 ([`floquet::stability_indices`]).
+    /// The two stability indices nu = (lambda + 1/lambda) / 2 ([`spectrum::stability_indices`]).
     pub fn stability_indices(&self) -> [Complex<f64>; 2] {
-        floquet::stability_indices(&self.monodromy)
+        spectrum::stability_indices(&self.monodromy)
     }
 
     /// The six Floquet multipliers (eigenvalues of the monodromy).
     pub fn multipliers(&self) -> Result<[Complex<f64>; 6]> {
-        floquet::eigenvalues(&self.monodromy)
+        spectrum::eigenvalues(&self.monodromy)
     }
 
     /// States at `points` evenly spaced times over one period from the epoch.
