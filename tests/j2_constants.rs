@@ -4,16 +4,18 @@
 use crate::common::{table1_chief, table1_delta};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::j2::J2Gravity;
-use relmo::astro::dynamics::relative::{plant_at, GravityModel};
+use relmo::astro::dynamics::relative::plant_at;
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::dynamics::Dynamics;
+use relmo::astro::dynamics::GravityModel;
 use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements};
 use relmo::astro::integrate::Options;
+use relmo::astro::kepler::chief::KeplerChief;
 use relmo::astro::kepler::Elements;
 use relmo::astro::modes::kepler::SphericalModes;
 use relmo::astro::modes::{FundamentalSolutions, Normalized};
 use relmo::astro::perturb::{
-    history, ConstantsHistory, HistorySpec, KeplerReference, Model, ModesFactory, Osculating,
+    history, ConstantsHistory, HistorySpec, Model, ModesFactory, Osculating,
 };
 use relmo::astro::{Result, Vec3, Vec6};
 
@@ -54,11 +56,11 @@ fn max_of(v: &Vec6) -> f64 {
 
 #[test]
 fn reference_plant_is_the_two_body_plant_at_the_kepler_chief() {
-    let r = KeplerReference::new(&table1_chief(), EARTH.mu, 0.0).unwrap();
+    let r = KeplerChief::two_body(&table1_chief(), EARTH.mu, 0.0).unwrap();
     for k in 0..7 {
         let t = k as f64 * 0.47 * period();
         let a = r.plant(t).unwrap();
-        let b = plant_at(&TwoBody::new(EARTH.mu), &r.chief_state(t).unwrap());
+        let b = plant_at(&TwoBody::new(EARTH.mu), &r.state_at(t).unwrap());
         // Round-off of the rotation-matrix route (entries ~ n^2 ~ 1e-6 s^-2).
         assert!((a - b).abs().max() < 1e-18, "t = {t}: {:e}", (a - b).abs().max());
     }
@@ -75,9 +77,8 @@ fn constants_stay_constant_without_j2() {
     assert!(drift < 1e-10, "{drift:e}");
     // c-dot vanishes along the (integrated) Keplerian chief.
     let m = modes_about(&table1_chief(), 0.0).unwrap();
-    let reference = KeplerReference::new(&table1_chief(), EARTH.mu, 0.0).unwrap();
-    let osc =
-        Osculating::new(m.as_ref(), reference, &g, &table1_chief().to_state(EARTH.mu)).unwrap();
+    let reference = KeplerChief::two_body(&table1_chief(), EARTH.mu, 0.0).unwrap();
+    let osc = Osculating::new(m.as_ref(), reference, &g, &table1_chief().to_state(EARTH.mu)).unwrap();
     let c0 = osc.constants0(&x).unwrap();
     let sol = osc.linear(&c0, 3.0 * period(), &Options::with_tol(1e-13, 1e-13), None).unwrap();
     let mut worst: f64 = 0.0;

@@ -4,9 +4,10 @@
 use crate::common::{fig2_chief, table1_chief, table1_delta};
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::j2::J2Gravity;
-use relmo::astro::dynamics::relative::{plant_at, GravityModel};
+use relmo::astro::dynamics::relative::plant_at;
 use relmo::astro::dynamics::twobody::{self, TwoBody};
 use relmo::astro::dynamics::Dynamics;
+use relmo::astro::dynamics::GravityModel;
 use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements, RelativeTruth};
 use relmo::astro::frames::lvlh::Lvlh;
 use relmo::astro::kepler::{self, Elements};
@@ -351,7 +352,7 @@ fn deputy_state_at_epoch_is_the_truth_at_zero() {
 // ---------------------------------------------------------------- with the integrator
 
 use relmo::astro::dynamics::relative::propagate_lvlh_stm;
-use relmo::astro::elements::oe_diff::TRUTH_TOL;
+use relmo::astro::dynamics::relative::TRUTH_TOLERANCE as TRUTH_TOL;
 use relmo::astro::integrate::{propagate, propagate_stm, Options};
 use relmo::astro::Mat6;
 

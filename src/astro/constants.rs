@@ -13,6 +13,14 @@ pub struct Body {
     pub j2: f64,
 }
 
+impl Body {
+    /// A body known only by its gravitational parameter (no radius, no J2): the central body
+    /// of a chief given by mu alone.
+    pub const fn point_mass(mu: f64) -> Body {
+        Body { name: "point mass", mu, radius: 0.0, j2: 0.0 }
+    }
+}
+
 /// Earth. mu: JGM-3 / EGM96 value 398600.4418 km^3/s^2; R: WGS-84 equatorial radius;
 /// J2: EGM96 C20 unnormalised (Vallado, Fundamentals of Astrodynamics, 4th ed., Table D-1).
 /// These are the values of the Burnett & Schaub examples (REPRO.md, Common settings).

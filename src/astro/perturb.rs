@@ -1,7 +1,7 @@
 //! Modal constants as osculating states (B&S Sec. II.B, III.A, IV.B; Eq. 27-34, 47-51, 64-66).
 //!
 //! A set of fundamental solutions Psi(t) solves the reference plant A*(t) (B&S Eq. 28b, 34a):
-//! here the Keplerian modes about an unperturbed chief, [`KeplerReference`]. When the true
+//! here the Keplerian modes about an unperturbed chief, [`KeplerChief`]. When the true
 //! motion is not that linear model (J2, nonlinearity, control), x(t) = Psi(t) c(t) still
 //! holds with c varying (Eq. 27b), and the osculating condition (Eq. 28) gives
 //!
@@ -33,16 +33,18 @@
 //! times from the osculating true chief (B&S Sec. IV.B: "the fundamental solutions can always
 //! be re-initialized as needed"), mapping c across by x = Psi_old c_old = Psi_new c_new.
 
-use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm, GravityModel};
+use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm};
 use crate::astro::dynamics::twobody::gravity_derivative;
 use crate::astro::dynamics::Dynamics;
+use crate::astro::dynamics::GravityModel;
 use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{
     pack_stm, propagate, solve, unpack_state, unpack_stm, Options, Solution, StmState,
     StmTrajectory,
 };
-use crate::astro::kepler::{eccentric_to_true, mean_to_eccentric, Elements};
+use crate::astro::kepler::chief::KeplerChief;
+use crate::astro::kepler::Elements;
 use crate::astro::linalg::split;
 use crate::astro::modes::{psi_solve, FundamentalSolutions};
 use crate::astro::{Error, Mat6, Result, Vec3, Vec6};
@@ -101,88 +103,6 @@ impl Model {
     }
 }
 
-/// The unperturbed Keplerian chief whose plant A*(t) the reference modes solve (B&S Eq. 28b).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct KeplerReference {
-    /// Elements at the epoch t0.
-    pub elements: Elements,
-    /// Gravitational parameter, km^3/s^2.
-    pub mu: f64,
-    /// Epoch t0 (s): the elements hold at t0.
-    pub t0: f64,
-    n: f64,
-    p: f64,
-    h: f64,
-    m0: f64,
-}
-
-impl KeplerReference {
-    /// The reference chief with `elements` at epoch `t0`.
-    pub fn new(elements: &Elements, mu: f64, t0: f64) -> Result<Self> {
-        let el = elements.validated()?;
-        require_finite("gravitational parameter", mu)?;
-        require_finite("epoch", t0)?;
-        if mu <= 0.0 {
-            return Err(Error::invalid(
-                "gravitational parameter",
-                format!("mu = {mu} must be > 0"),
-            ));
-        }
-        let p = el.semi_latus_rectum();
-        Ok(KeplerReference {
-            elements: el,
-            mu,
-            t0,
-            n: el.mean_motion(mu),
-            p,
-            h: (mu * p).sqrt(),
-            m0: el.mean_anomaly(),
-        })
-    }
-
-    /// The osculating Keplerian chief of an inertial state at t0 (for re-initialisation).
-    pub fn osculating(mu: f64, chief: &Vec6, t0: f64) -> Result<Self> {
-        Self::new(&Elements::from_state(mu, chief)?, mu, t0)
-    }
-
-    /// Period of the reference chief (s).
-    pub fn period(&self) -> f64 {
-        std::f64::consts::TAU / self.n
-    }
-
-    /// Inertial state of the reference chief at t (Kepler's equation).
-    pub fn chief_state(&self, t: f64) -> Result<Vec6> {
-        Ok(self.elements.propagate(self.mu, t - self.t0)?.to_state(self.mu))
-    }
-
-    /// A*(t): the two-body LVLH plant at the reference chief (B&S Eq. 28b), in closed form
-    /// from r, r' and h: with w = h / r^2 and w' = -2 h r' / r^3,
-    /// A* = [[0, I], [K, -2 [w e_z x]]], K = [[2 mu/r^3 + w^2, w', 0], [-w', w^2 - mu/r^3, 0],
-    /// [0, 0, -mu/r^3]] (the two-body case of [`plant_at`]; tested equal to it).
-    pub fn plant(&self, t: f64) -> Result<Mat6> {
-        let e = self.elements.e;
-        let ecc = mean_to_eccentric(self.m0 + self.n * (t - self.t0), e)?;
-        let (sf, cf) = eccentric_to_true(ecc, e).sin_cos();
-        let r = self.p / (1.0 + e * cf);
-        let rdot = self.h / self.p * e * sf;
-        let w = self.h / (r * r);
-        let wd = -2.0 * w * rdot / r;
-        let k = self.mu / (r * r * r);
-        let mut a = Mat6::zeros();
-        a[(0, 3)] = 1.0;
-        a[(1, 4)] = 1.0;
-        a[(2, 5)] = 1.0;
-        a[(3, 0)] = 2.0 * k + w * w;
-        a[(3, 1)] = wd;
-        a[(4, 0)] = -wd;
-        a[(4, 1)] = w * w - k;
-        a[(5, 2)] = -k;
-        a[(3, 4)] = 2.0 * w;
-        a[(4, 3)] = -2.0 * w;
-        Ok(a)
-    }
-}
-
 /// Integrate `rhs` (which may fail) with [`solve`]; a failure of the right-hand side that made
 /// the solve fail is reported instead of the integrator's "non-finite" message.
 fn solve_fallible<const N: usize>(
@@ -218,7 +138,7 @@ pub struct Osculating<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?S
     /// Psi(t), solving A*(t) of `reference`.
     pub modes: &'a F,
     /// The chief of A*(t) (same epoch as the modes).
-    pub reference: KeplerReference,
+    pub reference: KeplerChief,
     /// The true gravity (J2Gravity for B&S Sec. IV.B; TwoBody for J2 off).
     pub gravity: &'a G,
     /// The true chief's inertial state at t0.
@@ -229,7 +149,7 @@ impl<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?Sized> Osculating<
     /// A setting; the modes' epoch must be the reference's.
     pub fn new(
         modes: &'a F,
-        reference: KeplerReference,
+        reference: KeplerChief,
         gravity: &'a G,
         chief0: &Vec6,
     ) -> Result<Self> {
@@ -585,7 +505,7 @@ pub fn history<G: GravityModel + Dynamics>(
     }
     let mu = gravity.mu();
     let mut modes = factory(chief, t0)?;
-    let mut reference = KeplerReference::new(chief, mu, t0)?;
+    let mut reference = KeplerChief::two_body(chief, mu, t0)?;
     let period = reference.period();
     let names = modes.names();
     let mut chief_state = chief.to_state(mu);
@@ -604,7 +524,7 @@ pub fn history<G: GravityModel + Dynamics>(
         let tb = bounds.get(s + 1).copied().unwrap_or(spec.t_end);
         if s > 0 {
             modes = factory(&Elements::from_state(mu, &chief_state)?, ta)?;
-            reference = KeplerReference::osculating(mu, &chief_state, ta)?;
+            reference = reference.osculating(&chief_state, ta)?;
         }
         let osc = Osculating::new(modes.as_ref(), reference, gravity, &chief_state)?;
         let c0 = osc.constants0(&x)?;

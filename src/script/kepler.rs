@@ -8,13 +8,10 @@ use super::modes::Modes;
 use super::options::Options;
 use super::session::Session;
 use crate::astro::constants::{self, Body};
-use crate::astro::dynamics::j2::J2Gravity;
-use crate::astro::dynamics::relative::{propagate_lvlh_stm, GravityModel};
-use crate::astro::dynamics::twobody::TwoBody;
-use crate::astro::elements::oe_diff::{
-    deputy_lvlh_at_epoch, DeltaElements, RelativeTruth, TRUTH_TOL,
-};
-use crate::astro::integrate::{propagate, Options as IntegrationOptions};
+use crate::astro::dynamics::relative::propagate_lvlh_stm;
+use crate::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements, RelativeTruth};
+use crate::astro::integrate::Options as IntegrationOptions;
+use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::cw::CwModes;
@@ -23,55 +20,6 @@ use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::{Result, Vec6};
 use rhai::{Dynamic, Engine, Map};
 use std::rc::Rc;
-
-/// The script type `Kepler`: a chief orbit about a body, two-body or with J2.
-#[derive(Debug, Clone)]
-pub struct KeplerChief {
-    /// Osculating elements at the epoch (t = 0).
-    pub elements: Elements,
-    /// The central body.
-    pub body: Body,
-    /// Whether J2 perturbs the motion.
-    pub j2: bool,
-}
-
-impl KeplerChief {
-    /// The gravity model of the chief.
-    pub fn model(&self) -> Box<dyn GravityModel> {
-        if self.j2 {
-            Box::new(J2Gravity::of_body(&self.body))
-        } else {
-            Box::new(TwoBody::new(self.body.mu))
-        }
-    }
-
-    /// Inertial state at t seconds after the epoch.
-    pub fn state_at(&self, t: f64) -> Result<Vec6> {
-        let mu = self.body.mu;
-        if self.j2 {
-            let sol = propagate(
-                &J2Gravity::of_body(&self.body),
-                0.0,
-                self.elements.to_state(mu),
-                t,
-                &IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL),
-            )?;
-            Ok(*sol.final_state())
-        } else {
-            Ok(self.elements.propagate(mu, t)?.to_state(mu))
-        }
-    }
-
-    /// The nonlinear truth for a deputy offset by `delta`, valid on [0, t_end].
-    pub fn truth(&self, delta: &DeltaElements, t_end: f64) -> Result<RelativeTruth> {
-        if self.j2 {
-            let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
-            RelativeTruth::j2(J2Gravity::of_body(&self.body), &self.elements, delta, t_end, &opts)
-        } else {
-            RelativeTruth::kepler(self.body.mu, &self.elements, delta)
-        }
-    }
-}
 
 fn delta_from(map: &Map) -> RhaiResult<DeltaElements> {
     let o = Options::within(map, "delta", &["da", "de", "di", "draan", "dargp", "df"])?;
@@ -192,7 +140,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
                 o.number_or("f", 0.0)?,
             )
             .script()?;
-            Ok(KeplerChief { elements, body, j2: o.bool_or("j2", false)? })
+            KeplerChief::of_body(&elements, body, o.bool_or("j2", false)?).script()
         }
     );
     getter!(
@@ -258,7 +206,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "j2",
         "bool",
         "Whether J2 perturbs the chief.",
-        |c: &mut KeplerChief| { Ok(c.j2) }
+        |c: &mut KeplerChief| { Ok(c.gravity.is_j2()) }
     );
     getter!(
         engine,
@@ -285,7 +233,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         de, di, draan, dargp, df }` (df: true anomaly), at the epoch.",
         |c: &mut KeplerChief, delta: Map| {
             let d = delta_from(&delta)?;
-            deputy_lvlh_at_epoch(c.model().as_ref(), &c.elements, &d).script().map(Vector::from)
+            deputy_lvlh_at_epoch(&c.gravity, &c.elements, &d).script().map(Vector::from)
         }
     );
     reg!(
@@ -297,7 +245,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
             let t = number(&t, "t")?;
-            c.truth(&d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(Vector::from)
+            RelativeTruth::of_chief(c, &d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(Vector::from)
         }
     );
     reg!(
@@ -310,7 +258,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
             let (t0, t) = (number(&t0, "t0")?, number(&t, "t")?);
             let chief0 = c.state_at(t0).script()?;
             let stm = propagate_lvlh_stm(
-                c.model().as_ref(),
+                &c.gravity,
                 t0,
                 &chief0,
                 t,
@@ -360,7 +308,7 @@ fn describe(c: &KeplerChief) -> String {
         "Kepler chief about {}{}: a = {} km, e = {}, i = {} deg, raan = {} deg, argp = {} deg, \
          f = {} deg; period = {} s",
         c.body.name,
-        if c.j2 { " with J2" } else { "" },
+        if c.gravity.is_j2() { " with J2" } else { "" },
         fmt_num(el.a),
         fmt_num(el.e),
         fmt_num(el.i.to_degrees()),

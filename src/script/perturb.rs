@@ -11,14 +11,13 @@
 use super::checks::fmt_num;
 use super::convert::{constant_index, floats, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
-use super::kepler::KeplerChief;
 use super::modes::{six, ModalConstants};
 use super::options::{Options, POINTS};
 use super::session::Session;
-use crate::astro::dynamics::j2::J2Gravity;
-use crate::astro::dynamics::twobody::TwoBody;
-use crate::astro::elements::oe_diff::TRUTH_TOL;
+use crate::astro::dynamics::gravity::Gravity;
+use crate::astro::dynamics::relative::TRUTH_TOLERANCE as TRUTH_TOL;
 use crate::astro::integrate::Options as IntegrationOptions;
+use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::kepler::SphericalModes;
@@ -95,7 +94,7 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Consta
         let known: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
         runtime_error(format!("unknown model \"{name}\" (known: {})", known.join(", ")))
     })?;
-    let j2 = o.bool_or("j2", chief.j2)?;
+    let gravity = Gravity::of_body(&chief.body, o.bool_or("j2", chief.gravity.is_j2())?);
     let orbits = o.number_or("orbits", 1.0)?;
     if !(orbits > 0.0 && orbits <= 1000.0) {
         return Err(runtime_error(format!("orbits = {orbits} must be in (0, 1000]")));
@@ -128,13 +127,8 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Consta
     let make = factory(&o.string_or("modes", "spherical")?, o.bool_or("normalize", true)?, mu)?;
     let spec =
         HistorySpec { model, t_end, points, reinit, opts: IntegrationOptions::with_tol(tol, tol) };
-    let mut h = if j2 {
-        history(&J2Gravity::of_body(&chief.body), &chief.elements, 0.0, &x0, &make, &spec)
-    } else {
-        history(&TwoBody::new(mu), &chief.elements, 0.0, &x0, &make, &spec)
-    }
-    .script()?;
-    h.label = format!("{}, {}", h.label, if j2 { "J2" } else { "two-body" });
+    let mut h = history(&gravity, &chief.elements, 0.0, &x0, &make, &spec).script()?;
+    h.label = format!("{}, {}", h.label, gravity.name());
     Ok(ConstantsHistory(Rc::new(h)))
 }
 

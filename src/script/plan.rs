@@ -4,7 +4,6 @@
 
 use super::convert::{floats, number, vector, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
-use super::kepler::KeplerChief;
 use super::modes::{six, Modes};
 use super::options::{Options, POINTS};
 use super::session::Session;
@@ -13,10 +12,9 @@ use crate::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions, Impulsi
 use crate::astro::control::plan::{self, Applied, Cr3bpFrame, Cr3bpNonlinear, LvlhNonlinear};
 use crate::astro::control::two_burn::{two_burn, two_burn_scan, PairCost, TwoBurn};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
-use crate::astro::dynamics::j2::J2Gravity;
-use crate::astro::dynamics::twobody::TwoBody;
-use crate::astro::elements::oe_diff::TRUTH_TOL;
+use crate::astro::dynamics::relative::TRUTH_TOLERANCE as TRUTH_TOL;
 use crate::astro::integrate::Options as IntegrationOptions;
+use crate::astro::kepler::chief::KeplerChief;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
@@ -432,16 +430,8 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
             let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
             let x0 = chief.state_at(from).script()?;
             let modes = p.modes.inner.as_ref();
-            let applied = if chief.j2 {
-                let model = LvlhNonlinear::new(J2Gravity::of_body(&chief.body), x0, from, to, opts)
-                    .script()?;
-                p.plan().apply(modes, &model, from, to, &times)
-            } else {
-                let model =
-                    LvlhNonlinear::new(TwoBody::new(chief.body.mu), x0, from, to, opts).script()?;
-                p.plan().apply(modes, &model, from, to, &times)
-            }
-            .script()?;
+            let model = LvlhNonlinear::new(chief.gravity, x0, from, to, opts).script()?;
+            let applied = p.plan().apply(modes, &model, from, to, &times).script()?;
             Ok(applied_map(&applied))
         }
     );

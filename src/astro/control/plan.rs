@@ -3,8 +3,8 @@
 
 use super::control_matrix;
 use crate::astro::dynamics::cr3bp_relative::Cr3bpRelative;
-use crate::astro::dynamics::relative::GravityModel;
 use crate::astro::dynamics::Dynamics;
+use crate::astro::dynamics::GravityModel;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{propagate, Options, Solution};
 use crate::astro::linalg::Mat63;

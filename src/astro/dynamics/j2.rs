@@ -1,9 +1,8 @@
 //! Two-body gravity plus the J2 zonal harmonic (B&S Eq. 64-66).
 
 use crate::astro::constants::{Body, EARTH};
-use crate::astro::dynamics::relative::GravityModel;
 use crate::astro::dynamics::twobody::{self, gravity_derivative, gravity_jacobian};
-use crate::astro::dynamics::Dynamics;
+use crate::astro::dynamics::{Dynamics, GravityModel};
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
 /// Two-body + J2 gravity of an oblate body with polar axis `pole` (unit vector, inertial).

@@ -7,32 +7,16 @@
 //! with G the inertial gravity gradient at the chief, C the inertial -> LVLH rotation and w, w'
 //! the frame angular velocity and acceleration in LVLH components ([`Lvlh`]).
 
+use crate::astro::dynamics::GravityModel;
 use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{solve_stm, unpack_stm, Options, StmState, StmTrajectory};
 use crate::astro::linalg::skew;
 use crate::astro::{Mat3, Mat6, Result, Vec3, Vec6};
 
-/// A chief gravity model: acceleration, gravity gradient and jerk at an inertial position
-/// (B&S Eq. 64-66). Implemented by [`super::twobody::TwoBody`] and [`super::j2::J2Gravity`].
-pub trait GravityModel {
-    /// Gravitational parameter mu (km^3/s^2), for element conversions.
-    fn mu(&self) -> f64;
-    /// B&S Eq. 64: inertial acceleration a(r), km/s^2.
-    fn acceleration(&self, r: &Vec3) -> Vec3;
-    /// B&S Eq. 65: gravity gradient da/dr (3x3, symmetric), 1/s^2.
-    fn gradient(&self, r: &Vec3) -> Mat3;
-    /// B&S Eq. 66: jerk da/dt along the motion with velocity v, km/s^3. For a position-only
-    /// field this is (da/dr) v.
-    fn jerk(&self, r: &Vec3, v: &Vec3) -> Vec3 {
-        self.gradient(r) * v
-    }
-    /// Acceleration, gradient and jerk together (the gradient is evaluated once).
-    fn acceleration_gradient_jerk(&self, r: &Vec3, v: &Vec3) -> (Vec3, Mat3, Vec3) {
-        let g = self.gradient(r);
-        (self.acceleration(r), g, g * v)
-    }
-}
+/// Tolerance (rtol = atol) of nonlinear truth runs: tighter than the default 1e-12 (the truth
+/// is what linear models are held against).
+pub const TRUTH_TOLERANCE: f64 = 1e-13;
 
 /// The LVLH plant A from a chief frame and the inertial gravity gradient G at the chief:
 /// A = [[0, I], [-[w' x] - [w x]^2 + C G C^T, -2 [w x]]].

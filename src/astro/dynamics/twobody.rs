@@ -1,7 +1,6 @@
 //! Two-body (Keplerian) gravity: acceleration, gravity gradient, jerk and the 6-state model.
 
-use crate::astro::dynamics::relative::GravityModel;
-use crate::astro::dynamics::Dynamics;
+use crate::astro::dynamics::{Dynamics, GravityModel};
 use crate::astro::{Mat3, Mat6, Vec3, Vec6};
 
 /// Point-mass gravity r'' = -mu r / r^3.

@@ -6,17 +6,17 @@
 //! deputy state is the exact nonlinear LVLH state, not the linear map of the differences.
 //! Times are measured from the epoch (t = 0).
 
+use crate::astro::dynamics::gravity::Gravity;
 use crate::astro::dynamics::j2::J2Gravity;
-use crate::astro::dynamics::relative::GravityModel;
+use crate::astro::dynamics::relative::TRUTH_TOLERANCE;
 use crate::astro::dynamics::twobody::TwoBody;
+use crate::astro::dynamics::GravityModel;
 use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{propagate, Options, Solution};
+use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
 use crate::astro::{Result, Vec6};
-
-/// Tolerance (rtol = atol) of the numerical truth runs: tighter than the default 1e-12.
-pub const TRUTH_TOL: f64 = 1e-13;
 
 /// Classical-element differences deputy - chief (km, rad). `df` is the difference of the
 /// *true* anomaly (B&S Table 1 reading, REPRO.md).
@@ -108,7 +108,8 @@ impl RelativeTruth {
     }
 
     /// J2 truth: both orbits integrated numerically over [0, t_end] from their osculating
-    /// elements at the epoch (use `Options::with_tol(TRUTH_TOL, TRUTH_TOL)` for truth runs).
+    /// elements at the epoch (truth runs use
+    /// [`crate::astro::dynamics::relative::TRUTH_TOLERANCE`]).
     pub fn j2(
         model: J2Gravity,
         chief: &Elements,
@@ -132,6 +133,18 @@ impl RelativeTruth {
                 deputy: deputy_sol,
             })),
         })
+    }
+
+    /// The truth of a chief's deputy offset by `delta`, valid on [0, t_end]: analytic for a
+    /// two-body chief, integrated at the truth tolerance with J2.
+    pub fn of_chief(chief: &KeplerChief, delta: &DeltaElements, t_end: f64) -> Result<Self> {
+        match chief.gravity {
+            Gravity::J2(j2) => {
+                let opts = Options::with_tol(TRUTH_TOLERANCE, TRUTH_TOLERANCE);
+                Self::j2(j2, &chief.elements, delta, t_end, &opts)
+            }
+            Gravity::TwoBody(_) => Self::kepler(chief.mu(), &chief.elements, delta),
+        }
     }
 
     /// Chief elements at the epoch.

@@ -12,7 +12,7 @@
 //!   omega_dot_r = (r_dot a_n + r j_n) / h - 2 omega_r r a_t / h.
 //!   omega_dot is the same seen inertially or in the frame (omega x omega = 0).
 
-use crate::astro::dynamics::relative::GravityModel;
+use crate::astro::dynamics::GravityModel;
 use crate::astro::linalg::{join, skew, split};
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 

@@ -83,7 +83,7 @@ impl FundamentalSolutions for CartesianModes {
         Ok(self.motion.elementary(t)? * self.w)
     }
     fn epoch(&self) -> f64 {
-        self.motion.t0
+        self.motion.t0()
     }
     fn period(&self) -> f64 {
         self.motion.period()
@@ -101,7 +101,7 @@ impl FundamentalSolutions for CartesianModes {
         vec![self.motion.mean_motion()]
     }
     fn constants(&self, x: &crate::astro::Vec6, t: f64) -> Result<crate::astro::Vec6> {
-        if t == self.motion.t0 {
+        if t == self.motion.t0() {
             Ok(self.initial_inv * x)
         } else {
             super::psi_solve(&self.psi(t)?, x, t)

@@ -53,6 +53,7 @@
 //!   [`nearby_chief`] is the paper's "nearby conditions" (the epsilon option of scripts).
 
 use super::{FundamentalSolutions, ModeKind};
+use crate::astro::kepler::chief::{KeplerChief, Kinematics};
 use crate::astro::kepler::Elements;
 use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
@@ -82,26 +83,20 @@ struct Local {
 /// The analytic linear relative motion about a Keplerian chief (see the module doc).
 #[derive(Debug, Clone)]
 pub struct KeplerRelative {
-    /// Chief elements at the epoch.
-    pub elements: Elements,
-    /// Gravitational parameter, km^3/s^2.
-    pub mu: f64,
-    /// Epoch t0 (s).
-    pub t0: f64,
-    n: f64,
-    p: f64,
-    h: f64,
+    /// The (two-body) chief whose kinematics the motion is built on.
+    pub chief: KeplerChief,
     eta: f64,
     q1: f64,
     q2: f64,
-    m0: f64,
     at0: Local,
 }
 
 impl KeplerRelative {
-    /// The relative motion about `elements` (epoch t0), e >= [`MIN_ECCENTRICITY`].
+    /// The relative motion about `elements` (epoch t0, two-body with `mu`), e >=
+    /// [`MIN_ECCENTRICITY`].
     pub fn new(elements: &Elements, mu: f64, t0: f64) -> Result<Self> {
-        let el = elements.validated()?;
+        let chief = KeplerChief::two_body(elements, mu, t0)?;
+        let el = chief.elements;
         if el.e < MIN_ECCENTRICITY {
             return Err(Error::invalid(
                 "eccentricity",
@@ -111,18 +106,11 @@ impl KeplerRelative {
                 ),
             ));
         }
-        let p = el.semi_latus_rectum();
         let mut s = KeplerRelative {
-            elements: el,
-            mu,
-            t0,
-            n: el.mean_motion(mu),
-            p,
-            h: (mu * p).sqrt(),
+            chief,
             eta: (1.0 - el.e * el.e).sqrt(),
             q1: el.e * el.argp.cos(),
             q2: el.e * el.argp.sin(),
-            m0: el.mean_anomaly(),
             at0: Local {
                 theta: 0.0,
                 r: 0.0,
@@ -134,18 +122,23 @@ impl KeplerRelative {
                 nt: 0.0,
             },
         };
-        s.at0 = s.local_of_f(el.f, 0.0);
+        s.at0 = s.local_of(&chief.kinematics_at_anomaly(el.f, 0.0));
         Ok(s)
+    }
+
+    /// The epoch t0 (s).
+    pub fn t0(&self) -> f64 {
+        self.chief.t0
     }
 
     /// Chief period (s).
     pub fn period(&self) -> f64 {
-        std::f64::consts::TAU / self.n
+        self.chief.period()
     }
 
     /// Mean motion n (rad/s).
     pub fn mean_motion(&self) -> f64 {
-        self.n
+        self.chief.mean_motion()
     }
 
     /// Argument of latitude of the chief at time t (unwrapped: theta0 + 2 pi per revolution).
@@ -153,35 +146,30 @@ impl KeplerRelative {
         Ok(self.local(t)?.theta)
     }
 
-    fn local_of_f(&self, f: f64, nt: f64) -> Local {
-        let e = self.elements.e;
-        let (sf, cf) = f.sin_cos();
-        let kappa = 1.0 + e * cf;
-        let r = self.p / kappa;
+    /// The chief's kinematics and the partials of the mean argument of latitude there.
+    fn local_of(&self, k: &Kinematics) -> Local {
+        let e = self.chief.elements.e;
+        let (sf, cf, kappa) = (k.sin_f, k.cos_f, k.kappa);
         let eta = self.eta;
         let k2 = kappa * kappa;
         // Partials of the mean argument of latitude at fixed theta (module doc).
         let m_e = -eta * sf * (2.0 + e * cf) / k2;
         let w = (1.0 - eta * eta * eta / k2) / e;
-        let (so, co) = self.elements.argp.sin_cos();
+        let (so, co) = self.chief.elements.argp.sin_cos();
         Local {
-            theta: self.elements.argp + f,
-            r,
-            rdot: self.h / self.p * e * sf,
-            thetadot: self.h / (r * r),
+            theta: k.theta,
+            r: k.r,
+            rdot: k.rdot,
+            thetadot: k.thetadot,
             kappa,
             lq1: co * m_e - so * w,
             lq2: so * m_e + co * w,
-            nt,
+            nt: k.nt,
         }
     }
 
     fn local(&self, t: f64) -> Result<Local> {
-        let nt = self.n * (t - self.t0);
-        let m = self.m0 + nt;
-        let ecc = crate::astro::kepler::mean_to_eccentric(m, self.elements.e)?;
-        let f = crate::astro::kepler::eccentric_to_true(ecc, self.elements.e);
-        Ok(self.local_of_f(f, nt))
+        Ok(self.local_of(&self.chief.kinematics(t)?))
     }
 
     /// The fundamental matrix of linearised deputies: LVLH states [km, km/s] at time t of the
@@ -193,7 +181,12 @@ impl KeplerRelative {
     }
 
     fn elementary_at(&self, l: &Local) -> Mat6 {
-        let (a, p, h, eta) = (self.elements.a, self.p, self.h, self.eta);
+        let (a, p, h, eta) = (
+            self.chief.elements.a,
+            self.chief.semi_latus_rectum(),
+            self.chief.angular_momentum(),
+            self.eta,
+        );
         let (q1, q2) = (self.q1, self.q2);
         let l0 = &self.at0;
         let (st, ct) = l.theta.sin_cos();
@@ -288,7 +281,7 @@ impl SphericalModes {
     /// [`nearby_chief`]).
     pub fn new(elements: &Elements, mu: f64, t0: f64) -> Result<Self> {
         let motion = KeplerRelative::new(elements, mu, t0)?;
-        let el = &motion.elements;
+        let el = &motion.chief.elements;
         let esf = el.e * el.f.sin();
         if esf.abs() < MIN_E_SIN_F0 {
             return Err(Error::Singular {
@@ -310,7 +303,7 @@ impl SphericalModes {
     /// B&S Eq. 23-24 mapped to Cartesian by F(theta0)^-1 (Eq. 21): column i is psi_i(t0).
     fn basis(m: &KeplerRelative) -> Mat6 {
         let l0 = &m.at0;
-        let (a, mu, h) = (m.elements.a, m.mu, m.h);
+        let (a, mu, h) = (m.chief.elements.a, m.chief.mu(), m.chief.angular_momentum());
         let (st, ct) = l0.theta.sin_cos();
         let r0 = l0.r;
         let aa = m.q2 * ct - m.q1 * st; // Eq. 24b
@@ -388,7 +381,7 @@ impl FundamentalSolutions for SphericalModes {
         Ok(self.motion.elementary(t)? * self.w)
     }
     fn epoch(&self) -> f64 {
-        self.motion.t0
+        self.motion.t0()
     }
     fn period(&self) -> f64 {
         self.motion.period()
@@ -406,7 +399,7 @@ impl FundamentalSolutions for SphericalModes {
         vec![self.motion.mean_motion()]
     }
     fn constants(&self, x: &crate::astro::Vec6, t: f64) -> Result<crate::astro::Vec6> {
-        if t == self.motion.t0 {
+        if t == self.motion.t0() {
             Ok(self.initial_inv * x)
         } else {
             super::psi_solve(&self.psi(t)?, x, t)
@@ -416,5 +409,5 @@ impl FundamentalSolutions for SphericalModes {
 
 /// A Keplerian mode set as elementary(t) W, for other bases on the same motion.
 pub(super) fn weights_for(motion: &KeplerRelative, initial: &Mat6) -> Result<Mat6> {
-    linalg::solve(&motion.elementary(motion.t0)?, initial, "mode weights")
+    linalg::solve(&motion.elementary(motion.t0())?, initial, "mode weights")
 }

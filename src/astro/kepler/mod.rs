@@ -1,9 +1,12 @@
 //! Classical Keplerian elements of closed orbits: conversion to and from the inertial state,
-//! anomalies (true, eccentric, mean), Kepler's equation, period and analytic propagation.
+//! anomalies (true, eccentric, mean), Kepler's equation, period and analytic propagation; and
+//! the Keplerian chief of relative motion ([`chief`]).
 //!
 //! Units are km, s, rad. Angles in the element set may be any finite real; the true anomaly
 //! is kept *unwrapped* by the propagation (it grows by 2 pi per revolution), which is what the
 //! modal solutions need (REPRO.md: "theta - theta0 is the unwrapped angle").
+
+pub mod chief;
 
 use crate::astro::error::require_finite;
 use crate::astro::{Error, Result, Vec3, Vec6};
