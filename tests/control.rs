@@ -8,9 +8,10 @@ use crate::common::assert_rel;
 use relmo::astro::constants::EARTH;
 use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
 use relmo::astro::control::lqr::{lqr, LqrWeights};
-use relmo::astro::control::plan::{LvlhNonlinear, ManeuverPlan};
+use relmo::astro::control::plan::ManeuverPlan;
 use relmo::astro::control::two_burn::{two_burn, two_burn_scan};
 use relmo::astro::control::{control_matrix, grid};
+use relmo::astro::dynamics::relative::LvlhTruth;
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::integrate::Options;
 use relmo::astro::modes::cw::CwModes;
@@ -284,7 +285,7 @@ fn burns_applied_in_two_body_dynamics_land_within_the_second_order_bound() {
     let t_end = 2.0 * cw.period();
     let chief0 = Vec6::new(R_CHIEF, 0.0, 0.0, 0.0, (MU / R_CHIEF).sqrt(), 0.0);
     let opts = Options::with_tol(1e-13, 1e-13);
-    let model = LvlhNonlinear::new(TwoBody::new(MU), chief0, 0.0, t_end, opts).unwrap();
+    let model = LvlhTruth::new(TwoBody::new(MU), chief0, 0.0, t_end, opts).unwrap();
     let samples = grid(0.0, t_end, 400).unwrap();
     let run = |k: f64| -> (f64, f64) {
         let sol = plan_impulsive(&cw, &(c0 * k), &(c1 * k), &ImpulsiveOptions::on(times.clone()))
@@ -387,7 +388,7 @@ mod keplerian {
         // Halving c0 and c* must divide the residual by ~4.
         let (chief, modes, c0, target, times) = setup();
         let t_end = 12724.7 + chief.period(MU);
-        let model = LvlhNonlinear::new(
+        let model = LvlhTruth::new(
             TwoBody::new(MU),
             chief.to_state(MU),
             0.0,

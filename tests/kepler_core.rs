@@ -8,7 +8,9 @@ use relmo::astro::dynamics::relative::plant_at;
 use relmo::astro::dynamics::twobody::{self, TwoBody};
 use relmo::astro::dynamics::Dynamics;
 use relmo::astro::dynamics::GravityModel;
-use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements, RelativeTruth};
+use relmo::astro::elements::oe_diff::{
+    deputy_lvlh_at_epoch, j2_truth, kepler_truth, DeltaElements,
+};
 use relmo::astro::frames::lvlh::Lvlh;
 use relmo::astro::kepler::{self, Elements};
 use relmo::astro::{Error, Mat3, Vec3, Vec6};
@@ -337,8 +339,8 @@ fn deputy_state_at_epoch_is_the_truth_at_zero() {
     let d = table1_delta();
     let tb = TwoBody::earth();
     let x0 = deputy_lvlh_at_epoch(&tb, &chief, &d).unwrap();
-    let truth = RelativeTruth::kepler(MU, &chief, &d).unwrap();
-    let xt = truth.deputy_lvlh_at(0.0).unwrap();
+    let truth = kepler_truth(MU, &chief, &d).unwrap();
+    let xt = truth.relative_at(0.0).unwrap();
     assert!((x0 - xt).norm() < 1e-12, "{}", (x0 - xt).norm());
     // Sizes: delta f = 0.003 deg at r = 8256 km gives ~0.43 km along-track, di = 0.02 deg
     // at r gives ~2.9 km cross-track amplitude; the epoch sits at argument of latitude 0.001
@@ -620,13 +622,13 @@ fn linearised_stm_agrees_with_nonlinear_truth_to_second_order() {
     let worst_err = |d: &DeltaElements, j2_model: bool| -> (f64, f64) {
         let (truth, x0, stm) = if j2_model {
             (
-                RelativeTruth::j2(j2, &chief, d, t1, &opts).unwrap(),
+                j2_truth(j2, &chief, d, t1, &opts).unwrap(),
                 deputy_lvlh_at_epoch(&j2, &chief, d).unwrap(),
                 &stm_j,
             )
         } else {
             (
-                RelativeTruth::kepler(MU, &chief, d).unwrap(),
+                kepler_truth(MU, &chief, d).unwrap(),
                 deputy_lvlh_at_epoch(&tb, &chief, d).unwrap(),
                 &stm_k,
             )
@@ -634,7 +636,7 @@ fn linearised_stm_agrees_with_nonlinear_truth_to_second_order() {
         let (mut worst, mut size): (f64, f64) = (0.0, 0.0);
         for k in 0..=40 {
             let t = t1 * k as f64 / 40.0;
-            let xt = truth.deputy_lvlh_at(t).unwrap();
+            let xt = truth.relative_at(t).unwrap();
             let xl = stm.stm_at(t).unwrap() * x0;
             worst = worst.max((xt - xl).fixed_rows::<3>(0).norm());
             size = size.max(xt.fixed_rows::<3>(0).norm());
@@ -667,8 +669,8 @@ fn kepler_and_j2_truths_agree_at_the_epoch_and_the_chief_follows_kepler() {
     assert!((stm.state_at(0.3 * t1).unwrap() - ana).fixed_rows::<3>(0).norm() < 1e-6);
     let j2 = J2Gravity::earth();
     let d = table1_delta();
-    let truth = RelativeTruth::j2(j2, &chief, &d, t1, &opts).unwrap();
+    let truth = j2_truth(j2, &chief, &d, t1, &opts).unwrap();
     let x0 = deputy_lvlh_at_epoch(&j2, &chief, &d).unwrap();
-    assert!((truth.deputy_lvlh_at(0.0).unwrap() - x0).norm() < 1e-12);
-    assert!(truth.chief_frame_at(0.5 * t1).is_ok());
+    assert!((truth.relative_at(0.0).unwrap() - x0).norm() < 1e-12);
+    assert!(truth.frame_at(0.5 * t1).is_ok());
 }

@@ -6,7 +6,7 @@ use crate::common::{assert_rel, elements, fig2_chief, table1_chief, table1_delta
 use relmo::astro::constants::EARTH;
 use relmo::astro::dynamics::relative::propagate_lvlh_stm;
 use relmo::astro::dynamics::twobody::TwoBody;
-use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements, RelativeTruth};
+use relmo::astro::elements::oe_diff::{deputy_lvlh_at_epoch, kepler_truth, DeltaElements};
 use relmo::astro::integrate::Options;
 use relmo::astro::kepler::Elements;
 use relmo::astro::modes::cartesian::CartesianModes;
@@ -318,12 +318,12 @@ fn psi_c_matches_the_nonlinear_deputy_to_second_order() {
         let d =
             DeltaElements::new(d.da * h, d.de * h, d.di * h, d.draan * h, d.dargp * h, d.df * h)
                 .unwrap();
-        let truth = RelativeTruth::kepler(MU, &chief, &d).unwrap();
-        let c = modes.constants(&truth.deputy_lvlh_at(0.0).unwrap(), 0.0).unwrap();
+        let truth = kepler_truth(MU, &chief, &d).unwrap();
+        let c = modes.constants(&truth.relative_at(0.0).unwrap(), 0.0).unwrap();
         let (mut worst, mut sep) = (0.0f64, 0.0f64);
         for k in 0..=500 {
             let t = modes.period() * k as f64 / 500.0;
-            let x = truth.deputy_lvlh_at(t).unwrap();
+            let x = truth.relative_at(t).unwrap();
             let lin = modes.state(&c, t).unwrap();
             worst = worst.max((x - lin).fixed_rows::<3>(0).norm());
             sep = sep.max(x.fixed_rows::<3>(0).norm());

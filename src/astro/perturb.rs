@@ -33,15 +33,14 @@
 //! times from the osculating true chief (B&S Sec. IV.B: "the fundamental solutions can always
 //! be re-initialized as needed"), mapping c across by x = Psi_old c_old = Psi_new c_new.
 
-use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm};
+use crate::astro::dynamics::relative::{plant_at, propagate_lvlh_stm, LvlhTruth};
 use crate::astro::dynamics::twobody::gravity_derivative;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::dynamics::GravityModel;
 use crate::astro::error::require_finite;
 use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{
-    pack_stm, propagate, solve, unpack_state, unpack_stm, Options, Solution, StmState,
-    StmTrajectory,
+    pack_stm, solve, unpack_state, unpack_stm, Options, Solution, StmState, StmTrajectory,
 };
 use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
@@ -301,12 +300,8 @@ impl<'a, F: FundamentalSolutions + ?Sized, G: GravityModel + ?Sized> Osculating<
 impl<F: FundamentalSolutions + ?Sized, G: GravityModel + Dynamics> Osculating<'_, F, G> {
     /// The nonlinear truth: the true chief and the deputy x0 (LVLH at t0) propagated in the
     /// true gravity model from t0 to t1.
-    pub fn truth(&self, x0: &Vec6, t1: f64, opts: &Options) -> Result<Truth<'_, G>> {
-        let frame = Lvlh::from_chief(self.gravity, &self.chief0)?;
-        let deputy0 = frame.to_inertial(x0);
-        let chief = propagate(self.gravity, self.t0(), self.chief0, t1, opts)?;
-        let deputy = propagate(self.gravity, self.t0(), deputy0, t1, opts)?;
-        Ok(Truth { gravity: self.gravity, chief, deputy })
+    pub fn truth(&self, x0: &Vec6, t1: f64, opts: &Options) -> Result<LvlhTruth<&G>> {
+        LvlhTruth::new(self.gravity, self.chief0, self.t0(), t1, *opts)?.with_deputy_lvlh(x0)
     }
 }
 
@@ -360,28 +355,6 @@ impl FirstOrderSolution {
     }
 }
 
-/// The nonlinear truth: chief and deputy propagated in the true gravity model.
-#[derive(Debug, Clone)]
-pub struct Truth<'a, G> {
-    gravity: &'a G,
-    /// The chief's inertial trajectory.
-    pub chief: Solution<Vec6>,
-    /// The deputy's inertial trajectory.
-    pub deputy: Solution<Vec6>,
-}
-
-impl<G: GravityModel> Truth<'_, G> {
-    /// The deputy's LVLH state relative to the chief at t (B&S Eq. 12).
-    pub fn relative_at(&self, t: f64) -> Result<Vec6> {
-        let frame = Lvlh::from_chief(self.gravity, &self.chief.state_at(t)?)?;
-        Ok(frame.to_lvlh(&self.deputy.state_at(t)?))
-    }
-    /// The chief's inertial state at t.
-    pub fn chief_at(&self, t: f64) -> Result<Vec6> {
-        self.chief.state_at(t)
-    }
-}
-
 /// Builds the reference modes of a segment from the osculating chief elements at its epoch
 /// t0 (the modes' epoch is t0). For the Keplerian modes: `SphericalModes::new(el, mu, t0)`,
 /// normalised or not.
@@ -431,7 +404,7 @@ enum Run<'a, G> {
     Vop(VopSolution),
     First(FirstOrderSolution, Vec6),
     Stm(StmTrajectory, Vec6),
-    Truth(Truth<'a, G>),
+    Truth(LvlhTruth<&'a G>),
 }
 
 impl<G: GravityModel> Run<'_, G> {

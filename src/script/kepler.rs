@@ -7,9 +7,9 @@ use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
 use super::options::Options;
 use super::session::Session;
-use crate::astro::constants::{self, Body};
+use crate::astro::constants;
 use crate::astro::dynamics::relative::propagate_lvlh_stm;
-use crate::astro::elements::oe_diff::{deputy_lvlh_at_epoch, DeltaElements, RelativeTruth};
+use crate::astro::elements::oe_diff::{self, deputy_lvlh_at_epoch, DeltaElements};
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
@@ -17,7 +17,7 @@ use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::cw::CwModes;
 use crate::astro::modes::kepler::{nearby_chief, SphericalModes};
 use crate::astro::modes::{FundamentalSolutions, Normalized};
-use crate::astro::{Result, Vec6};
+use crate::astro::Result;
 use rhai::{Dynamic, Engine, Map};
 use std::rc::Rc;
 
@@ -245,7 +245,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
             let t = number(&t, "t")?;
-            RelativeTruth::of_chief(c, &d, t).and_then(|truth| truth.deputy_lvlh_at(t)).script().map(Vector::from)
+            oe_diff::truth(c, &d, t).and_then(|truth| truth.relative_at(t)).script().map(Vector::from)
         }
     );
     reg!(

@@ -9,10 +9,10 @@ use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::control::grid;
 use crate::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions, ImpulsiveSolution};
-use crate::astro::control::plan::{self, Applied, Cr3bpFrame, Cr3bpNonlinear, LvlhNonlinear};
+use crate::astro::control::plan::{self, Applied, Cr3bpFrame, Cr3bpNonlinear};
 use crate::astro::control::two_burn::{two_burn, two_burn_scan, PairCost, TwoBurn};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
-use crate::astro::dynamics::relative::TRUTH_TOLERANCE as TRUTH_TOL;
+use crate::astro::dynamics::relative::{LvlhTruth, TRUTH_TOLERANCE as TRUTH_TOL};
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::kepler::chief::KeplerChief;
 use rhai::{Array, Dynamic, Engine, Map, INT};
@@ -430,7 +430,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
             let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
             let x0 = chief.state_at(from).script()?;
             let modes = p.modes.inner.as_ref();
-            let model = LvlhNonlinear::new(chief.gravity, x0, from, to, opts).script()?;
+            let model = LvlhTruth::new(chief.gravity, x0, from, to, opts).script()?;
             let applied = p.plan().apply(modes, &model, from, to, &times).script()?;
             Ok(applied_map(&applied))
         }

@@ -3,9 +3,9 @@
 
 use super::control_matrix;
 use crate::astro::dynamics::cr3bp_relative::Cr3bpRelative;
+use crate::astro::dynamics::relative::LvlhTruth;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::dynamics::GravityModel;
-use crate::astro::frames::lvlh::Lvlh;
 use crate::astro::integrate::{propagate, Options, Solution};
 use crate::astro::linalg::Mat63;
 use crate::astro::modes::FundamentalSolutions;
@@ -263,34 +263,11 @@ impl fmt::Display for ManeuverPlan {
 }
 
 /// Nonlinear relative motion about a chief in an inertial gravity field (two-body or J2): the
-/// chief is integrated once over the span, the deputy segment by segment; relative states are
-/// LVLH (B&S Eq. 12, velocity seen in the frame).
-#[derive(Debug, Clone)]
-pub struct LvlhNonlinear<G> {
-    model: G,
-    chief: Solution<Vec6>,
-    opts: Options,
-}
-
-impl<G: GravityModel + Dynamics> LvlhNonlinear<G> {
-    /// The chief with inertial state `chief0` at `t0`, integrated to `t_end` with `opts`.
-    pub fn new(model: G, chief0: Vec6, t0: f64, t_end: f64, opts: Options) -> Result<Self> {
-        let chief = propagate(&model, t0, chief0, t_end, &opts)?;
-        Ok(LvlhNonlinear { model, chief, opts })
-    }
-
-    fn frame_at(&self, t: f64) -> Result<Lvlh> {
-        Lvlh::from_chief(&self.model, &self.chief.state_at(t)?)
-    }
-}
-
-impl<G: GravityModel + Dynamics> NonlinearRelative for LvlhNonlinear<G> {
+/// truth's chief, integrated once over the span, with a deputy propagated segment by segment
+/// ([`LvlhTruth::segment`]); relative states are LVLH (B&S Eq. 12, velocity seen in the frame).
+impl<G: GravityModel + Dynamics> NonlinearRelative for LvlhTruth<G> {
     fn propagate(&self, t0: f64, x0: &Vec6, t1: f64, samples: &[f64]) -> Result<(Vec<Vec6>, Vec6)> {
-        let deputy0 = self.frame_at(t0)?.to_inertial(x0);
-        let deputy = propagate(&self.model, t0, deputy0, t1, &self.opts)?;
-        let rel = |t: f64| -> Result<Vec6> { Ok(self.frame_at(t)?.to_lvlh(&deputy.state_at(t)?)) };
-        let states = samples.iter().map(|&t| rel(t)).collect::<Result<Vec<_>>>()?;
-        Ok((states, rel(t1)?))
+        self.segment(t0, x0, t1, samples)
     }
 }
 

@@ -52,3 +52,32 @@ pub trait GravityModel {
         (self.acceleration(r), g, g * v)
     }
 }
+
+/// A reference to a gravity model is one (so a truth can borrow its model).
+impl<G: GravityModel + ?Sized> GravityModel for &G {
+    fn mu(&self) -> f64 {
+        (**self).mu()
+    }
+    fn acceleration(&self, r: &Vec3) -> Vec3 {
+        (**self).acceleration(r)
+    }
+    fn gradient(&self, r: &Vec3) -> Mat3 {
+        (**self).gradient(r)
+    }
+    fn jerk(&self, r: &Vec3, v: &Vec3) -> Vec3 {
+        (**self).jerk(r, v)
+    }
+    fn acceleration_gradient_jerk(&self, r: &Vec3, v: &Vec3) -> (Vec3, Mat3, Vec3) {
+        (**self).acceleration_gradient_jerk(r, v)
+    }
+}
+
+/// A reference to a model is one.
+impl<D: Dynamics + ?Sized> Dynamics for &D {
+    fn derivative(&self, t: f64, x: &Vec6) -> Vec6 {
+        (**self).derivative(t, x)
+    }
+    fn jacobian(&self, t: f64, x: &Vec6) -> Mat6 {
+        (**self).jacobian(t, x)
+    }
+}
