@@ -12,8 +12,9 @@ use relmo::astro::elements::oe_diff::deputy_lvlh_at_epoch;
 use relmo::astro::integrate::Options;
 use relmo::astro::kepler::Elements;
 use relmo::astro::modes::kepler::SphericalModes;
+use relmo::astro::modes::osculating::history::{history, HistorySpec};
+use relmo::astro::modes::osculating::Model;
 use relmo::astro::modes::{FundamentalSolutions, Normalized};
-use relmo::astro::perturb::{history, HistorySpec, Model};
 use relmo::astro::Result;
 use std::hint::black_box;
 

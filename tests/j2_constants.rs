@@ -13,10 +13,11 @@ use relmo::astro::integrate::Options;
 use relmo::astro::kepler::chief::KeplerChief;
 use relmo::astro::kepler::Elements;
 use relmo::astro::modes::kepler::SphericalModes;
-use relmo::astro::modes::{FundamentalSolutions, Normalized};
-use relmo::astro::perturb::{
-    history, ConstantsHistory, HistorySpec, Model, ModesFactory, Osculating,
+use relmo::astro::modes::osculating::history::{
+    history, ConstantsHistory, HistorySpec, ModesFactory,
 };
+use relmo::astro::modes::osculating::{Model, Osculating};
+use relmo::astro::modes::{FundamentalSolutions, Normalized};
 use relmo::astro::{Result, Vec3, Vec6};
 
 fn modes_about(el: &Elements, t0: f64) -> Result<Box<dyn FundamentalSolutions>> {

@@ -12,7 +12,6 @@
 //! | [`control`] | maneuver plans in c-space: fuel-optimal impulsive (SOCP), two-burn, LQR |
 //! | [`monodromy`] | monodromy of a periodic chief, its spectrum and classification, Lambda and P(t) |
 //! | [`periodic`] | CR3BP periodic orbits: corrector, continuation, halo / Lyapunov / DRO families |
-//! | [`perturb`] | modal constants as osculating states: variation of parameters (J2), first-order expansion |
 
 pub mod constants;
 pub mod control;
@@ -26,7 +25,6 @@ pub mod linalg;
 pub mod modes;
 pub mod monodromy;
 pub mod periodic;
-pub mod perturb;
 
 pub use error::{Error, Result};
 pub use linalg::{Mat3, Mat6, Vec3, Vec6};

@@ -2,7 +2,7 @@
 //! every history overlaid, time in reference orbits; the lines break where the basis changes
 //! (re-initialisations, drawn as red dashed lines).
 
-use crate::astro::perturb::ConstantsHistory;
+use crate::astro::modes::osculating::history::ConstantsHistory;
 use crate::plot::{Color, Figure2d, Grid, LineStyle, Series, VLine};
 
 /// What to draw.

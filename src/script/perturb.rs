@@ -21,8 +21,9 @@ use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::kepler::SphericalModes;
+use crate::astro::modes::osculating::history::{self as core_history, history, HistorySpec};
+use crate::astro::modes::osculating::Model;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
-use crate::astro::perturb::{self, history, HistorySpec, Model};
 use crate::astro::{Result, Vec6};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
@@ -30,7 +31,7 @@ use std::rc::Rc;
 
 /// The script type `ConstantsHistory`: c(t) of one model, shared cheaply between variables.
 #[derive(Debug, Clone)]
-pub struct ConstantsHistory(pub Rc<perturb::ConstantsHistory>);
+pub struct ConstantsHistory(pub Rc<core_history::ConstantsHistory>);
 
 impl fmt::Display for ConstantsHistory {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -132,7 +133,7 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Consta
     Ok(ConstantsHistory(Rc::new(h)))
 }
 
-fn wrap_c(h: &perturb::ConstantsHistory, c: Vec6) -> ModalConstants {
+fn wrap_c(h: &core_history::ConstantsHistory, c: Vec6) -> ModalConstants {
     ModalConstants { c, names: h.names, unit: "km" }
 }
 
@@ -354,7 +355,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         }
         let c = six(&b, "ConstantsHistory - c")?;
         let h = &a.0;
-        Ok(ConstantsHistory(Rc::new(perturb::ConstantsHistory {
+        Ok(ConstantsHistory(Rc::new(core_history::ConstantsHistory {
             model: None,
             label: format!("[{}] - c", h.label),
             constants: h.constants.iter().map(|x| x - c).collect(),

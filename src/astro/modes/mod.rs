@@ -19,6 +19,7 @@
 //! | `cartesian.rs` | the Cartesian Keplerian Jordan basis (Fig. 5; derivation in its doc) |
 //! | `floquet.rs` | numerical Floquet modes of a CR3BP periodic orbit (Eq. 35-46) |
 //! | `sweep.rs` | design sweeps with re-scaling and the t0 / T/2 markers (Fig. 7-9) |
+//! | [`osculating`] | modal constants as osculating states: variation of parameters (J2), first-order expansion (Sec. II.B, III.A, IV.B) |
 
 use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
@@ -28,6 +29,7 @@ pub mod cartesian;
 pub mod cw;
 pub mod floquet;
 pub mod kepler;
+pub mod osculating;
 pub mod sweep;
 
 /// What a mode does over time.
