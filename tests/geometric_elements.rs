@@ -303,7 +303,7 @@ fn relative_jacobian_matches_finite_differences() {
     let h = southern_halo(14.47).state0;
     let rel = Cr3bpRelative::new(earth_moon().mu()).unwrap();
     let q = Vec6::new(km(20.0), km(-5.0), km(3.0), 1e-4, 2e-4, -1e-4);
-    let a = shooting::relative_jacobian(&rel, &h, &q);
+    let a = rel.jacobian(&h, &q);
     let mut fd = Mat6::zeros();
     for j in 0..6 {
         let step = 1e-9;

@@ -1,6 +1,8 @@
 //! Relative motion of a chaser about a CR3BP target in the E&B LVLH frame (Elliott & Bosanac
 //! Eq. 14-20): the nonlinear relative EOM integrated with the target (12 states), the
-//! linearised plant A(target) of Eq. 19, and the linear relative STM along the target.
+//! linearised plant A(target) of Eq. 19, the linear relative STM along the target, and the
+//! Jacobian and STM of the nonlinear relative motion along the chaser (for shooting, Eq.
+//! 52-57).
 //!
 //! State layouts: 12-state = (target rotating-frame state x_t, q = (rho, rho')), q in LVLH
 //! components with rho' the derivative seen in the LVLH frame ([`Cr3bpLvlh`]);
@@ -23,6 +25,8 @@ use nalgebra::SVector;
 
 /// 12-state: target rotating-frame state, then the LVLH relative state q.
 pub type Vec12 = SVector<f64, 12>;
+/// 48-state: target (6), q (6), d q / d q0 column-major (36).
+type Vec48 = SVector<f64, 48>;
 
 /// The E&B relative dynamics about a target governed by the CR3BP with mass ratio `mu`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,6 +112,65 @@ impl Cr3bpRelative {
         let dphi = a * unpack_stm(x);
         dx.fixed_rows_mut::<6>(0).copy_from(&self.cr3bp.derivative(0.0, &target));
         dx.fixed_rows_mut::<36>(6).copy_from_slice(dphi.as_slice());
+    }
+
+    /// The Jacobian of the E&B relative EOM (Eq. 15-16) with respect to q at any relative
+    /// state: [[0, I], [C (G(r_t + rho) - [omega-dot x] - [omega x]^2) C^T, -2 C [omega x]
+    /// C^T]], the plant of Eq. 19 with the gravity gradient taken at the chaser.
+    pub fn jacobian(&self, target: &Vec6, q: &Vec6) -> Mat6 {
+        let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, target);
+        Self::jacobian_in(&self.cr3bp, &f, target, q)
+    }
+
+    fn jacobian_in(cr3bp: &Cr3bp, f: &Cr3bpLvlh, target: &Vec6, q: &Vec6) -> Mat6 {
+        let c = f.rotation();
+        let ct = c.transpose();
+        let rt = Vec3::new(target[0], target[1], target[2]);
+        let rho = ct * Vec3::new(q[0], q[1], q[2]);
+        let w = skew(&f.omega);
+        let a21: Mat3 = c * (cr3bp.gravity_gradient(&(rt + rho)) - skew(&f.omega_dot) - w * w) * ct;
+        let a22: Mat3 = -2.0 * c * w * ct;
+        let mut a = Mat6::zeros();
+        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&Mat3::identity());
+        a.fixed_view_mut::<3, 3>(3, 0).copy_from(&a21);
+        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&a22);
+        a
+    }
+
+    /// Propagate the chaser with the STM of its nonlinear relative motion (48 states: target,
+    /// q, then d q / d q0 column-major): q(t1) and d q(t1) / d q(t0).
+    pub fn propagate_with_stm(
+        &self,
+        t0: f64,
+        target0: Vec6,
+        q0: Vec6,
+        t1: f64,
+        opts: &Options,
+    ) -> Result<(Vec6, Mat6)> {
+        let mut x0 = Vec48::zeros();
+        x0.fixed_rows_mut::<6>(0).copy_from(&target0);
+        x0.fixed_rows_mut::<6>(6).copy_from(&q0);
+        x0.fixed_rows_mut::<36>(12).copy_from_slice(Mat6::identity().as_slice());
+        let rhs = |_t: f64, x: &Vec48, dx: &mut Vec48| {
+            let target = x.fixed_rows::<6>(0).into_owned();
+            let q = x.fixed_rows::<6>(6).into_owned();
+            let mut x12 = Vec12::zeros();
+            x12.fixed_rows_mut::<6>(0).copy_from(&target);
+            x12.fixed_rows_mut::<6>(6).copy_from(&q);
+            let mut d12 = Vec12::zeros();
+            self.rhs(0.0, &x12, &mut d12);
+            let f = Cr3bpLvlh::from_target_unchecked(&self.cr3bp, &target);
+            let a = Self::jacobian_in(&self.cr3bp, &f, &target, &q);
+            let phi = Mat6::from_column_slice(x.fixed_rows::<36>(12).as_slice());
+            dx.fixed_rows_mut::<12>(0).copy_from(&d12);
+            dx.fixed_rows_mut::<36>(12).copy_from_slice((a * phi).as_slice());
+        };
+        let sol = solve(rhs, t0, x0, t1, opts)?;
+        let xf = sol.final_state();
+        Ok((
+            xf.fixed_rows::<6>(6).into_owned(),
+            Mat6::from_column_slice(xf.fixed_rows::<36>(12).as_slice()),
+        ))
     }
 
     /// Propagate the target and the chaser's LVLH state q0 (E&B Eq. 15-16, 12 states) from t0
