@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod astro;
+pub mod export;
 pub mod figures;
 pub mod output;
 pub mod plot;

@@ -314,9 +314,9 @@ fn plan_history_and_exports() {
     assert!((plan.constants_at(1e9) - c1).norm() < 1e-9 * (c1 - c0).norm());
     let b = control_matrix(&cw, first).unwrap();
     assert!((b * plan.burns[0].dv - plan.burns[0].dc).norm() < 1e-15);
-    let csv = plan.to_csv();
+    let csv = relmo::export::plan_csv(plan);
     assert_eq!(csv.lines().count(), plan.count() + 1);
-    let json = plan.to_json();
+    let json = relmo::export::plan_json(plan);
     assert_eq!(json["count"], plan.count());
     assert!(plan.to_string().contains("ManeuverPlan"));
 }

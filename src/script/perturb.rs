@@ -25,6 +25,7 @@ use crate::astro::modes::osculating::history::{self as core_history, history, Hi
 use crate::astro::modes::osculating::Model;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::{Result, Vec6};
+use crate::export;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
@@ -333,7 +334,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "to_csv",
         ["h: ConstantsHistory", "string"],
         "CSV text: t,c1..c6,x,y,z,xdot,ydot,zdot,segment.",
-        |h: &mut ConstantsHistory| Ok(h.0.to_csv())
+        |h: &mut ConstantsHistory| Ok(export::history_csv(&h.0))
     );
     reg!(
         engine,
@@ -344,7 +345,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         |h: &mut ConstantsHistory, file: &str| session.write_output(
             file,
             "csv",
-            h.0.to_csv().as_bytes()
+            export::history_csv(&h.0).as_bytes()
         )
     );
     // h1 - h2: sample by sample; h - c: a constant vector (ModalConstants, Vec or array)

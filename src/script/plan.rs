@@ -15,6 +15,7 @@ use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::dynamics::relative::{LvlhTruth, TRUTH_TOLERANCE as TRUTH_TOL};
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::kepler::chief::KeplerChief;
+use crate::export;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
@@ -466,7 +467,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         TO_CSV_DOC,
         session,
         |p: &mut ManeuverPlan, file: &str| {
-            session.write_output(file, "csv", p.plan().to_csv().as_bytes())
+            session.write_output(file, "csv", export::plan_csv(p.plan()).as_bytes())
         }
     );
     reg!(
@@ -476,7 +477,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         TO_JSON_DOC,
         session,
         |p: &mut ManeuverPlan, file: &str| {
-            let mut json = p.plan().to_json();
+            let mut json = export::plan_json(p.plan());
             if let Solution::Impulsive(c) = &p.solution {
                 let active: Vec<f64> = c.active.iter().map(|&j| c.times[j]).collect();
                 json["certificate"] = serde_json::json!({

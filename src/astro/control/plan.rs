@@ -1,5 +1,6 @@
 //! A maneuver plan: impulsive burns, the piecewise-constant c(t) they produce (B&S Eq. 56),
-//! and the plan applied in the linear model x = Psi(t) c(t) and in a nonlinear model.
+//! and the plan applied in the linear model x = Psi(t) c(t) and in a nonlinear model. (Its CSV
+//! and JSON are in `crate::export`.)
 
 use super::control_matrix;
 use crate::astro::dynamics::cr3bp_relative::Cr3bpRelative;
@@ -10,7 +11,7 @@ use crate::astro::integrate::{propagate, Options, Solution};
 use crate::astro::linalg::Mat63;
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Result, Vec3, Vec6};
-use std::fmt::{self, Write as _};
+use std::fmt;
 
 /// One impulse.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -190,40 +191,6 @@ impl ManeuverPlan {
             .map(|(a, b)| (a.x - b.x).fixed_rows::<3>(0).norm())
             .fold(residual.fixed_rows::<3>(0).norm(), f64::max);
         Ok(Applied { linear, nonlinear, residual, max_position_error })
-    }
-
-    /// The burns as CSV: `t,dv_x,dv_y,dv_z,dv,dc1..dc6`.
-    pub fn to_csv(&self) -> String {
-        let mut s = String::from("t,dv_x,dv_y,dv_z,dv,dc1,dc2,dc3,dc4,dc5,dc6\n");
-        for b in &self.burns {
-            let _ =
-                write!(s, "{:e},{:e},{:e},{:e},{:e}", b.t, b.dv[0], b.dv[1], b.dv[2], b.dv.norm());
-            for x in b.dc.iter() {
-                let _ = write!(s, ",{x:e}");
-            }
-            s.push('\n');
-        }
-        s
-    }
-
-    /// The plan as JSON: frame, c0, target, final constants, total, burns, warnings.
-    pub fn to_json(&self) -> serde_json::Value {
-        let v6 = |v: &Vec6| v.iter().copied().collect::<Vec<f64>>();
-        serde_json::json!({
-            "frame": self.frame,
-            "c0": v6(&self.c0),
-            "c_target": v6(&self.c_target),
-            "c_final": v6(&self.final_constants()),
-            "total_dv": self.total_dv(),
-            "count": self.count(),
-            "burns": self.burns.iter().map(|b| serde_json::json!({
-                "t": b.t,
-                "dv": [b.dv[0], b.dv[1], b.dv[2]],
-                "dv_norm": b.dv.norm(),
-                "dc": v6(&b.dc),
-            })).collect::<Vec<_>>(),
-            "warnings": self.warnings,
-        })
     }
 }
 

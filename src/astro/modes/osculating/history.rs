@@ -331,22 +331,4 @@ impl ConstantsHistory {
             ..self.clone()
         })
     }
-
-    /// CSV text: a `# label` line, the header `t,c1,..,c6,x,y,z,xdot,ydot,zdot,segment` and one
-    /// row per sample (shortest round-trip decimal form of each number).
-    pub fn to_csv(&self) -> String {
-        let mut s = format!(
-            "# {}\nt,c1,c2,c3,c4,c5,c6,x,y,z,xdot,ydot,zdot,segment\n",
-            self.label.replace('\n', " ")
-        );
-        for (k, t) in self.times.iter().enumerate() {
-            s.push_str(&t.to_string());
-            for v in self.constants[k].iter().chain(self.states[k].iter()) {
-                s.push(',');
-                s.push_str(&v.to_string());
-            }
-            s.push_str(&format!(",{}\n", self.segment[k]));
-        }
-        s
-    }
 }
