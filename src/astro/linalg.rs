@@ -2,9 +2,9 @@
 //! of a 6-state into position and velocity, and the one checked linear solve / inverse.
 //!
 //! # The conditioning rule
-//! Every solve of a square system in the core goes through [`Factorised`], which refuses a
-//! matrix A as singular when the 1-norm condition number of its *equilibrated* form exceeds
-//! [`SINGULAR_CONDITION`] (or is not a number):
+//! Every solve and inverse of a square system in the core goes through [`solve`], [`inverse`]
+//! or [`equilibrated_inverse`], which refuse a matrix A as singular when the 1-norm condition
+//! number of its *equilibrated* form exceeds [`SINGULAR_CONDITION`] (or is not a number):
 //!
 //! ```text
 //! E = R A C,   C: unit 2-norm columns of A,   R: then unit 2-norm rows of A C,

@@ -47,6 +47,10 @@
 //! merge is kept only if it does not raise the cost by more than `merge_tol` (relative) and
 //! reported in the warnings. On a coarse grid whose neighbours are genuinely separate burns
 //! (the T/16 grids of Tables 3-4) leave it off.
+//!
+//! The file is a little over 600 lines because these five steps are one pipeline on the same
+//! scaled problem (the SOCP of the working set, its dual, Eq. 63, polish, merge); half of it
+//! is this description.
 
 use super::control_matrix;
 use super::plan::{Burn, ManeuverPlan};

@@ -219,10 +219,6 @@ impl RelativeTrajectory {
     pub fn relative_at(&self, t: f64) -> Result<Vec6> {
         Ok(self.solution.state_at(t)?.fixed_rows::<6>(6).into_owned())
     }
-    /// Target state at the final time.
-    pub fn final_target(&self) -> Vec6 {
-        self.solution.final_state().fixed_rows::<6>(0).into_owned()
-    }
     /// LVLH relative state at the final time.
     pub fn final_relative(&self) -> Vec6 {
         self.solution.final_state().fixed_rows::<6>(6).into_owned()

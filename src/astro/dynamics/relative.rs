@@ -168,11 +168,6 @@ impl<G: GravityModel + Dynamics> LvlhTruth<G> {
 }
 
 impl<G: GravityModel> LvlhTruth<G> {
-    /// The true gravity.
-    pub fn gravity(&self) -> &G {
-        &self.gravity
-    }
-
     /// The chief's inertial state at t.
     pub fn chief_at(&self, t: f64) -> Result<Vec6> {
         self.chief.state_at(t)
@@ -190,11 +185,6 @@ impl<G: GravityModel> LvlhTruth<G> {
                 "it has no deputy (add one with with_deputy or with_deputy_lvlh)",
             )
         })
-    }
-
-    /// The deputy's inertial state at t.
-    pub fn deputy_at(&self, t: f64) -> Result<Vec6> {
-        self.deputy()?.state_at(t)
     }
 
     /// The deputy's LVLH state (rho, rho') relative to the chief at t (B&S Eq. 12).

@@ -135,22 +135,6 @@ impl Cr3bpLvlh {
         Mat3::from_rows(&[self.o_r.transpose(), self.o_theta.transpose(), self.o_h.transpose()])
     }
 
-    /// omega_{O/N} in LVLH components.
-    pub fn omega_lvlh(&self) -> Vec3 {
-        self.rotation() * self.omega
-    }
-
-    /// omega_{O/N}-dot in LVLH components.
-    pub fn omega_dot_lvlh(&self) -> Vec3 {
-        self.rotation() * self.omega_dot
-    }
-
-    /// omega_{O/R} = omega_{O/N} - z-hat, the frame's angular velocity seen from the rotating
-    /// frame, rotating components.
-    pub fn omega_relative_to_rotating(&self) -> Vec3 {
-        self.omega - Z
-    }
-
     /// E&B Eq. 14 and 17: LVLH relative state q = (rho, rho') of a chaser with rotating-frame
     /// state `chaser`, for this target: rho = C (r_c - r_t), rho' = C (rho-dot - omega_{O/N} x
     /// rho) with rho-dot = (v_c - v_t) + z-hat x rho.

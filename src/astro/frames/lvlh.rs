@@ -88,12 +88,6 @@ impl Lvlh {
         Lvlh::new(&r, &v, &model.acceleration(&r), &model.jerk(&r, &v))
     }
 
-    /// Unchecked [`Lvlh::from_chief`] for right-hand sides.
-    pub fn from_chief_unchecked<G: GravityModel + ?Sized>(model: &G, chief: &Vec6) -> Lvlh {
-        let (r, v) = split(chief);
-        Lvlh::new_unchecked(&r, &v, &model.acceleration(&r), &model.jerk(&r, &v))
-    }
-
     /// Radial unit vector e_r = r / r (B&S Eq. 13a), inertial components.
     pub fn e_r(&self) -> Vec3 {
         self.dcm.row(0).transpose()
@@ -105,11 +99,6 @@ impl Lvlh {
     /// Orbit-normal unit vector e_n = h / h (B&S Eq. 13b), inertial components.
     pub fn e_n(&self) -> Vec3 {
         self.dcm.row(2).transpose()
-    }
-
-    /// Frame angular velocity in inertial components, C^T omega.
-    pub fn omega_inertial(&self) -> Vec3 {
-        self.dcm.transpose() * self.omega
     }
 
     /// B&S Eq. 12: deputy inertial state -> LVLH relative state (rho, rho'), with

@@ -294,11 +294,6 @@ pub fn true_to_mean(f: f64, e: f64) -> f64 {
     eccentric_to_mean(true_to_eccentric(f, e), e)
 }
 
-/// Mean anomaly -> true anomaly.
-pub fn mean_to_true(m: f64, e: f64) -> Result<f64> {
-    Ok(eccentric_to_true(solve_kepler(m, e)?, e))
-}
-
 /// Solve Kepler's equation E - e sin E = M for E (same revolution count as M).
 ///
 /// M is reduced to [-pi, pi]; the start is Danby's E0 = M + 0.85 e sign(sin M), then Newton

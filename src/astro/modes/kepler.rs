@@ -56,7 +56,7 @@ use super::{FundamentalSolutions, ModeKind};
 use crate::astro::kepler::chief::{KeplerChief, Kinematics};
 use crate::astro::kepler::Elements;
 use crate::astro::linalg;
-use crate::astro::{Error, Mat6, Result, Vec6};
+use crate::astro::{Error, Mat6, Result};
 use std::f64::consts::FRAC_PI_2;
 
 /// Smallest eccentricity the eccentric modes accept (the partials divide by e); below it use
@@ -325,20 +325,6 @@ impl SphericalModes {
         vs[(4, 4)] = k5 * (-2.0 * aa * (bb + 1.0));
         vs[(4, 5)] = 1.0;
         spherical_to_cartesian(&vs, r0, l0.rdot)
-    }
-
-    /// B&S Eq. 25 (through V^-1): constants of the unnormalised modes from the spherical
-    /// state x_s0 = F(theta0) x0.
-    pub fn spherical_state(&self, x: &Vec6) -> Vec6 {
-        let (r0, rd) = (self.motion.at0.r, self.motion.at0.rdot);
-        Vec6::new(
-            x[0],
-            x[1] / r0,
-            x[2] / r0,
-            x[3],
-            x[4] / r0 - rd * x[1] / (r0 * r0),
-            x[5] / r0 - rd * x[2] / (r0 * r0),
-        )
     }
 }
 

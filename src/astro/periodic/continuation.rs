@@ -98,34 +98,3 @@ pub fn pseudo_arclength(
     }
     Ok((out, Stop::MaxMembers))
 }
-
-/// Natural-parameter continuation: correct one member per value of the parameter, each from
-/// the previous member (linearly extrapolated from the two before it once there are two).
-/// `constraint(value)` builds the constraint (e.g. `Constraint::Period`).
-pub fn natural_parameter(
-    model: &Cr3bp,
-    start: &Correction,
-    values: &[f64],
-    constraint: impl Fn(f64) -> Constraint,
-    opts: &CorrectorOptions,
-) -> Result<Vec<Correction>> {
-    let mut out: Vec<Correction> = Vec::with_capacity(values.len());
-    let mut last: Option<(f64, Unknowns)> = None;
-    let mut current = (f64::NAN, start.u);
-    for &v in values {
-        let guess = match last {
-            Some((v0, u0)) if v != v0 && current.0.is_finite() => {
-                let (v1, u1) = current;
-                u1 + (u1 - u0) * ((v - v1) / (v1 - v0))
-            }
-            _ => current.1,
-        };
-        let c = correct(model, guess, start.planar, &constraint(v), opts)?;
-        if current.0.is_finite() {
-            last = Some(current);
-        }
-        current = (v, c.u);
-        out.push(c);
-    }
-    Ok(out)
-}

@@ -1,5 +1,6 @@
 //! Periodic orbits of the CR3BP: differential correction ([`corrector`]), continuation
-//! ([`continuation`]) and the halo / NRHO, planar Lyapunov and DRO families ([`families`]).
+//! ([`continuation`]) and the halo / NRHO, planar Lyapunov and DRO families ([`families`]),
+//! started from Richardson's halo and the linearised Lyapunov orbit (`guesses.rs`).
 //!
 //! A [`PeriodicOrbit`] is a corrected orbit with its epoch state, period, monodromy and the
 //! closure of one full period; it is a [`PeriodicChief`] for the Floquet analysis.
@@ -10,6 +11,7 @@
 pub mod continuation;
 pub mod corrector;
 pub mod families;
+mod guesses;
 
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::dynamics::Dynamics;
@@ -157,7 +159,7 @@ impl PeriodicOrbit {
             &Options::default(),
         )?;
         let p2 = self.model.dynamics.primary2();
-        families::extremum(&tr, |x| -(x.fixed_rows::<3>(0) - p2).norm()).map(|v| -v)
+        extremum(&tr, |x| -(x.fixed_rows::<3>(0) - p2).norm()).map(|v| -v)
     }
 
     /// Correct a user's guess: a state on the xz-plane (y = xdot = zdot = 0 to 1e-6) and its
@@ -209,4 +211,49 @@ impl PeriodicChief for PeriodicOrbit {
     fn one_period(&self, opts: &Options) -> Result<StmTrajectory> {
         propagate_stm(&self.model.dynamics, 0.0, self.state0, self.period, opts)
     }
+}
+
+/// The largest value of `f(state)` over a dense trajectory: sampled at every step boundary
+/// and 3 interior points per step, then refined by golden-section search.
+pub fn extremum(tr: &StmTrajectory, f: impl Fn(&Vec6) -> f64) -> Result<f64> {
+    let times = tr.solution.step_times();
+    let mut samples: Vec<(f64, f64)> = Vec::with_capacity(4 * times.len());
+    for w in times.windows(2) {
+        for k in 0..4 {
+            let t = w[0] + (w[1] - w[0]) * k as f64 / 4.0;
+            samples.push((t, f(&tr.state_at(t)?)));
+        }
+    }
+    if let Some(&t) = times.last() {
+        samples.push((t, f(&tr.state_at(t)?)));
+    }
+    let Some(best) = (0..samples.len()).max_by(|&i, &j| samples[i].1.total_cmp(&samples[j].1))
+    else {
+        return Ok(f(&tr.state_at(tr.solution.t0())?));
+    };
+    let lo = samples[best.saturating_sub(1)].0;
+    let hi = samples[(best + 1).min(samples.len() - 1)].0;
+    let (mut a, mut b) = (lo.min(hi), lo.max(hi));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(&tr.state_at(c)?), f(&tr.state_at(d)?));
+    for _ in 0..60 {
+        if (b - a).abs() < 1e-12 {
+            break;
+        }
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(&tr.state_at(c)?);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(&tr.state_at(d)?);
+        }
+    }
+    Ok(samples[best].1.max(fc).max(fd))
 }

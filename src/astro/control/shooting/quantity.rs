@@ -71,11 +71,6 @@ impl Quantity {
         )
     }
 
-    /// Whether this needs the geometric set (undefined at eps = 0).
-    pub fn is_geometric(self) -> bool {
-        matches!(self, Quantity::Eps | Quantity::Theta | Quantity::EpsDot | Quantity::ThetaDot)
-    }
-
     /// Whether this is an angle (differences wrapped to (-pi, pi]).
     pub fn is_angle(self) -> bool {
         self == Quantity::Theta

@@ -76,11 +76,6 @@ impl CenterPlane {
         self.r
     }
 
-    /// E&B Eq. 48: R-dot = [n-hat-dot v_r v_i].
-    pub fn basis_rate(&self) -> Mat3 {
-        self.rdot
-    }
-
     /// The linear map K from w = (z, z-dot) to q = (rho, rho') (E&B Eq. 42 and 47):
     /// K = [[R, 0], [R-dot, R]].
     pub fn nonsingular_to_state_matrix(&self) -> Mat6 {
