@@ -79,7 +79,8 @@ fn constants_stay_constant_without_j2() {
     // c-dot vanishes along the (integrated) Keplerian chief.
     let m = modes_about(&table1_chief(), 0.0).unwrap();
     let reference = KeplerChief::two_body(&table1_chief(), EARTH.mu, 0.0).unwrap();
-    let osc = Osculating::new(m.as_ref(), reference, &g, &table1_chief().to_state(EARTH.mu)).unwrap();
+    let osc =
+        Osculating::new(m.as_ref(), reference, &g, &table1_chief().to_state(EARTH.mu)).unwrap();
     let c0 = osc.constants0(&x).unwrap();
     let sol = osc.linear(&c0, 3.0 * period(), &Options::with_tol(1e-13, 1e-13), None).unwrap();
     let mut worst: f64 = 0.0;

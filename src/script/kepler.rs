@@ -245,7 +245,10 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
             let t = number(&t, "t")?;
-            oe_diff::truth(c, &d, t).and_then(|truth| truth.relative_at(t)).script().map(Vector::from)
+            oe_diff::truth(c, &d, t)
+                .and_then(|truth| truth.relative_at(t))
+                .script()
+                .map(Vector::from)
         }
     );
     reg!(
@@ -257,14 +260,9 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         |c: &mut KeplerChief, t0: Dynamic, t: Dynamic| {
             let (t0, t) = (number(&t0, "t0")?, number(&t, "t")?);
             let chief0 = c.state_at(t0).script()?;
-            let stm = propagate_lvlh_stm(
-                &c.gravity,
-                t0,
-                &chief0,
-                t,
-                &IntegrationOptions::default(),
-            )
-            .script()?;
+            let stm =
+                propagate_lvlh_stm(&c.gravity, t0, &chief0, t, &IntegrationOptions::default())
+                    .script()?;
             Ok(Matrix::from(&stm.final_stm()))
         }
     );
