@@ -5,4 +5,5 @@ pub mod export;
 pub mod figures;
 pub mod output;
 pub mod plot;
+pub mod prelude;
 pub mod script;

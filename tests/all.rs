@@ -14,6 +14,7 @@ mod j2_constants;
 mod kepler_core;
 mod kepler_modes;
 mod plot;
+mod prelude;
 mod script_basics;
 mod script_layer;
 mod scripts;

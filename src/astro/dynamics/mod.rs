@@ -21,15 +21,10 @@ pub mod j2;
 pub mod relative;
 pub mod twobody;
 
-use crate::astro::{Mat3, Mat6, Vec3, Vec6};
+// The integrator defines the interface it propagates; the models of this folder implement it.
+pub use crate::astro::integrate::Dynamics;
 
-/// A first-order 6-state model x' = f(t, x) with its Jacobian df/dx.
-pub trait Dynamics {
-    /// State derivative f(t, x). Must not allocate (it runs inside the integrator).
-    fn derivative(&self, t: f64, x: &Vec6) -> Vec6;
-    /// Jacobian df/dx at (t, x): the plant of the variational equations.
-    fn jacobian(&self, t: f64, x: &Vec6) -> Mat6;
-}
+use crate::astro::{Mat3, Vec3};
 
 /// A chief gravity model: acceleration, gravity gradient and jerk at an inertial position
 /// (B&S Eq. 64-66). Implemented by [`twobody::TwoBody`], [`j2::J2Gravity`] and
@@ -69,15 +64,5 @@ impl<G: GravityModel + ?Sized> GravityModel for &G {
     }
     fn acceleration_gradient_jerk(&self, r: &Vec3, v: &Vec3) -> (Vec3, Mat3, Vec3) {
         (**self).acceleration_gradient_jerk(r, v)
-    }
-}
-
-/// A reference to a model is one.
-impl<D: Dynamics + ?Sized> Dynamics for &D {
-    fn derivative(&self, t: f64, x: &Vec6) -> Vec6 {
-        (**self).derivative(t, x)
-    }
-    fn jacobian(&self, t: f64, x: &Vec6) -> Mat6 {
-        (**self).jacobian(t, x)
     }
 }

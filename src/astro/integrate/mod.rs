@@ -27,6 +27,7 @@
 //!
 //! | file | what it holds |
 //! |---|---|
+//! | `dynamics.rs` | [`Dynamics`]: the 6-state model interface (derivative and Jacobian) |
 //! | `options.rs` | [`Options`]: tolerances, step limits |
 //! | `state.rs` | [`OdeState`] and the two Runge-Kutta kernels |
 //! | `solution.rs` | [`Solution`] (dense output, Hairer's `CONTD8`) and [`Stats`] |
@@ -36,6 +37,7 @@
 //! | `tableau.rs` | the DOP853 coefficients |
 
 mod dop853;
+mod dynamics;
 mod events;
 mod options;
 mod solution;
@@ -43,6 +45,7 @@ mod state;
 mod stm;
 mod tableau;
 
+pub use dynamics::Dynamics;
 pub use events::{Direction, Event, EventHit};
 pub use options::Options;
 pub use solution::{Solution, Stats};
@@ -52,7 +55,6 @@ pub use stm::{
     StmState, StmTrajectory,
 };
 
-use crate::astro::dynamics::Dynamics;
 use crate::astro::{Result, Vec6};
 use events::{EventWatch, NoEvents};
 

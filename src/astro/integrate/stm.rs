@@ -11,7 +11,7 @@ use super::dop853;
 use super::events::{Event, EventHit, EventWatch, NoEvents};
 use super::options::Options;
 use super::solution::Solution;
-use crate::astro::dynamics::Dynamics;
+use super::Dynamics;
 use crate::astro::{Mat6, Result, Vec6};
 use nalgebra::SVector;
 
