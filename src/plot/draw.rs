@@ -406,6 +406,36 @@ pub(crate) fn auto_range(lo: f64, hi: f64) -> (f64, f64) {
     }
 }
 
+/// Refuse an axis range whose width overflows a double (`[-1e308, 1e308]`): no tick spacing
+/// exists for it, and plotters' search for one never ends.
+pub(crate) fn check_span(what: String, (lo, hi): (f64, f64)) -> Result<(), PlotError> {
+    if lo.is_finite() && hi.is_finite() && (hi - lo).is_finite() {
+        Ok(())
+    } else {
+        Err(PlotError::BadValue {
+            what,
+            value: format!("[{lo:e}, {hi:e}]"),
+            why: "the axis range is wider than the largest double (1.8e308); scale the data",
+        })
+    }
+}
+
+/// `svg` with the characters XML 1.0 forbids (controls other than tab, newline and carriage
+/// return, U+FFFE, U+FFFF) replaced by U+FFFD, so that a title or label holding one still
+/// gives a well-formed document.
+pub(crate) fn xml_safe(svg: String) -> String {
+    let forbidden = |c: char| {
+        (c.is_control() && c < '\u{80}' && !matches!(c, '\t' | '\n' | '\r' | '\u{7f}'))
+            || c == '\u{fffe}'
+            || c == '\u{ffff}'
+    };
+    if svg.contains(forbidden) {
+        svg.replace(forbidden, "\u{fffd}")
+    } else {
+        svg
+    }
+}
+
 /// The extent of finite values, if any.
 pub(crate) fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     values.filter(|v| v.is_finite()).fold(None, |acc, v| match acc {

@@ -205,6 +205,9 @@ impl Figure2d {
                 }
             }
         }
+        let (xr, yr) = self.data_ranges();
+        draw::check_span(format!("figure \"{}\": x axis", self.title), xr)?;
+        draw::check_span(format!("figure \"{}\": y axis", self.title), yr)?;
         Ok(())
     }
 
@@ -257,6 +260,9 @@ impl Figure2d {
         let (xr, yr) = self.data_ranges();
         let legend = self.legend_box();
         let inside = self.place(w, h, xr, yr, 0);
+        // Equal aspect widens one range, possibly past the largest double.
+        draw::check_span(format!("figure \"{}\": x axis", self.title), inside.x_range)?;
+        draw::check_span(format!("figure \"{}\": y axis", self.title), inside.y_range)?;
         if legend.is_empty() {
             return Ok(inside);
         }

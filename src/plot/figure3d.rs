@@ -149,6 +149,9 @@ impl Figure3d {
                 why: "elevation and azimuth must be finite (degrees)",
             });
         }
+        for (axis, r) in ["x", "y", "z"].iter().zip(self.ranges()) {
+            draw::check_span(format!("figure \"{}\": {axis} axis", self.title), r)?;
+        }
         Ok(())
     }
 

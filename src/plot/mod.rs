@@ -124,7 +124,7 @@ fn svg_string(
         draw(&root)?;
         root.present().map_err(draw::render_err)?;
     }
-    Ok(buf)
+    Ok(draw::xml_safe(buf))
 }
 
 /// Render `figure` and write it to `path` atomically: the SVG is rendered in memory, written
