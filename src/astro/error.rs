@@ -57,6 +57,15 @@ pub enum Error {
         /// Why, with the numbers that matter, and what to change.
         reason: String,
     },
+    /// The work was stopped from outside: interrupted, or past its time or operation limit.
+    #[error("{0}")]
+    Stopped(super::interrupt::Stop),
+}
+
+impl From<super::interrupt::Stop> for Error {
+    fn from(stop: super::interrupt::Stop) -> Self {
+        Error::Stopped(stop)
+    }
 }
 
 /// Result of the domain core.

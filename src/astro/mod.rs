@@ -8,6 +8,7 @@
 //! |---|---|---|
 //! | [`constants`], [`error`], [`linalg`] | | bodies and CR3BP systems with sources; the error type; the aliases, `skew`, and the one checked solve with its conditioning rule |
 //! | [`integrate`] | | DOP853 with dense output and events; the one state + STM trajectory |
+//! | [`interrupt`] | | the budget long native loops poll: a Ctrl-C flag, a time and an operation limit |
 //! | [`kepler`] | B&S II.A | Keplerian elements and Kepler's equation; the Keplerian chief (`kepler::chief`) |
 //! | [`dynamics`] | B&S Eq. 12, 64-66; E&B Eq. 1-3, 14-20 | two-body, J2 ([`dynamics::gravity::Gravity`]) and CR3BP models; LVLH plants and STMs; the nonlinear LVLH truth |
 //! | [`frames`] | B&S Eq. 12-13; E&B Eq. 7-13 | the LVLH frame of a Keplerian chief and of a CR3BP target |
@@ -24,6 +25,7 @@ pub mod elements;
 pub mod error;
 pub mod frames;
 pub mod integrate;
+pub mod interrupt;
 pub mod kepler;
 pub mod linalg;
 pub mod modes;
