@@ -8,6 +8,7 @@ use relmo::script::{Relmo, Settings};
 use rhai::Scope;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 /// relmo: a scripting engine for spacecraft relative-motion analysis.
 ///
@@ -29,9 +30,8 @@ enum Command {
         /// Folder for plots (created on demand).
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// Operation limit (stops runaway loops).
-        #[arg(long, value_name = "N")]
-        max_ops: Option<u64>,
+        #[command(flatten)]
+        budget: BudgetArgs,
     },
     /// Evaluate one snippet and print its value.
     Eval {
@@ -40,9 +40,8 @@ enum Command {
         /// Folder for plots (created on demand).
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// Operation limit.
-        #[arg(long, value_name = "N")]
-        max_ops: Option<u64>,
+        #[command(flatten)]
+        budget: BudgetArgs,
     },
     /// Parse a script only and report syntax errors.
     Check {
@@ -62,9 +61,30 @@ enum Command {
     },
 }
 
-fn settings(out: PathBuf, max_ops: Option<u64>) -> Settings {
-    let mut s = Settings { out_dir: out, ..Settings::default() };
-    if let Some(n) = max_ops {
+/// The time and operation budget of a run.
+#[derive(clap::Args, Debug, Default)]
+struct BudgetArgs {
+    /// Operation limit: script operations plus native steps (integrator steps, iterations,
+    /// scan pairs); stops runaway loops. A positive whole number (default 500000000).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    max_ops: Option<u64>,
+    /// Wall-clock limit of the whole run, in seconds (a positive number; default: none).
+    #[arg(long, value_name = "SECONDS", value_parser = seconds)]
+    timeout: Option<Duration>,
+}
+
+/// A positive, finite number of seconds.
+fn seconds(text: &str) -> Result<Duration, String> {
+    let s: f64 = text.trim().parse().map_err(|_| format!("`{text}` is not a number of seconds"))?;
+    if !(s > 0.0 && s <= 1e9) {
+        return Err(format!("{s} must be a positive number of seconds (at most 1e9)"));
+    }
+    Ok(Duration::from_secs_f64(s))
+}
+
+fn settings(out: PathBuf, budget: BudgetArgs) -> Settings {
+    let mut s = Settings { out_dir: out, timeout: budget.timeout, ..Settings::default() };
+    if let Some(n) = budget.max_ops {
         s.max_operations = n;
     }
     s
@@ -92,16 +112,20 @@ fn main() -> ExitCode {
     if std::env::var_os("RELMO_DEBUG").is_none() {
         std::panic::set_hook(Box::new(|info| {
             if !relmo::script::errors::inside_guard() {
-                eprintln!("{}", panic_line(info.payload(), info.location()));
+                // Not `eprintln!`: with stderr gone that panics again, and a panic inside
+                // the hook aborts.
+                use std::io::Write;
+                let line = panic_line(info.payload(), info.location());
+                let _ = writeln!(std::io::stderr(), "{line}");
             }
         }));
     }
     let cli = Cli::parse();
     match cli.command {
         None => repl::run(Relmo::new(Settings::default())),
-        Some(Command::Repl { out }) => repl::run(Relmo::new(settings(out, None))),
-        Some(Command::Run { file, out, max_ops }) => {
-            let relmo = Relmo::new(settings(out, max_ops));
+        Some(Command::Repl { out }) => repl::run(Relmo::new(settings(out, BudgetArgs::default()))),
+        Some(Command::Run { file, out, budget }) => {
+            let relmo = Relmo::new(settings(out, budget));
             if let Err(e) = Relmo::read(&file) {
                 eprintln!("error: {e}");
                 return ExitCode::from(2);
@@ -126,8 +150,8 @@ fn main() -> ExitCode {
                 Ok(_) => ExitCode::SUCCESS,
             }
         }
-        Some(Command::Eval { code, out, max_ops }) => {
-            let relmo = Relmo::new(settings(out, max_ops));
+        Some(Command::Eval { code, out, budget }) => {
+            let relmo = Relmo::new(settings(out, budget));
             match relmo.eval("<eval>", &mut Scope::new(), &code) {
                 Ok(v) => {
                     let text = relmo.show(&v);
@@ -167,7 +191,12 @@ fn main() -> ExitCode {
         }
         Some(Command::Doc { filter }) => {
             let relmo = Relmo::new(Settings::default());
-            print!("{}", relmo.doc(filter.as_deref()));
+            let text = relmo.doc(filter.as_deref());
+            if text.is_empty() {
+                eprintln!("error: no function matches `{}`", filter.unwrap_or_default());
+                return ExitCode::from(1);
+            }
+            print!("{text}");
             ExitCode::SUCCESS
         }
     }

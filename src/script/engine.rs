@@ -4,27 +4,36 @@
 use super::checks::{self, CheckRow};
 use super::convert::{finite, number};
 use super::errors::{runtime_error, Failure, ScriptError, SourceMap};
-use super::resolver::{Resolver, STDLIB};
+use super::limits;
+use super::resolver::{Resolver, ScriptPlace, STDLIB};
 use super::session::Session;
+use crate::astro::interrupt::{self, Budget, Flag};
 use rhai::{Dynamic, Engine, Module, Scope, AST};
 use std::cell::RefCell;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::time::Duration;
 
 /// How an engine is built.
 #[derive(Debug, Clone)]
 pub struct Settings {
-    /// Operation limit of one evaluation (a runaway `loop {}` stops here).
+    /// Operation limit of one evaluation: script operations plus native steps (a runaway
+    /// `loop {}` or an endless scan stops here). At least 1.
     pub max_operations: u64,
+    /// Wall-clock limit of one evaluation (none: unlimited).
+    pub timeout: Option<Duration>,
     /// Folder that plots are written into (created on demand).
     pub out_dir: PathBuf,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { max_operations: 500_000_000, out_dir: PathBuf::from("out") }
+        Settings {
+            max_operations: limits::DEFAULT_MAX_OPERATIONS,
+            timeout: None,
+            out_dir: PathBuf::from("out"),
+        }
     }
 }
 
@@ -34,9 +43,10 @@ pub struct Relmo {
     pub engine: Engine,
     /// State shared with the bindings.
     pub session: Rc<Session>,
-    /// Set from a Ctrl-C handler to stop the running evaluation.
-    pub interrupt: Arc<AtomicBool>,
-    script_dir: Rc<RefCell<Option<PathBuf>>>,
+    /// Raised from a Ctrl-C handler to stop the running evaluation, native work included.
+    pub interrupt: Flag,
+    budget: Budget,
+    place: Rc<RefCell<ScriptPlace>>,
     sources: Rc<RefCell<SourceMap>>,
     show_ast: AST,
     /// Why the embedded prelude did not load (a build defect): every evaluation reports it.
@@ -64,33 +74,32 @@ impl Relmo {
     /// Build the engine with all relmo types, functions, limits, resolver and prelude.
     pub fn new(settings: Settings) -> Self {
         let mut engine = Engine::new();
+        // rhai re-measures an array, map or string after every call that may change it when
+        // any of these size limits is set: `a.push(x)` costs O(len(a)), so a loop of pushes
+        // is quadratic (1e5 pushes about 2.6 s). The limits stay, since they are what bounds
+        // strings, maps and nesting; the operation budget and `--timeout` bound the time, and
+        // a large array is better built at its size (`a.pad(n, 0.0)`, then `a[i] = x`).
         engine
-            .set_max_operations(settings.max_operations)
-            .set_max_call_levels(64)
-            .set_max_expr_depths(128, 64)
-            .set_max_string_size(16 * 1024 * 1024)
-            .set_max_array_size(super::vecmat::MAX_COMPONENTS)
-            .set_max_map_size(1_000_000)
-            .set_max_modules(256);
+            .set_max_call_levels(limits::MAX_CALL_DEPTH)
+            .set_max_expr_depths(limits::MAX_EXPR_DEPTH.0, limits::MAX_EXPR_DEPTH.1)
+            .set_max_string_size(limits::MAX_STRING_BYTES)
+            .set_max_array_size(limits::MAX_ARRAY_ITEMS)
+            .set_max_map_size(limits::MAX_MAP_ITEMS)
+            .set_max_modules(limits::MAX_MODULES);
+        // The operation budget is kept by `interrupt` (it counts native steps as well), which
+        // this callback feeds and asks at every script operation.
+        engine.on_progress(|ops| interrupt::script_progress(ops).err().map(Dynamic::from));
 
-        let interrupt = Arc::new(AtomicBool::new(false));
-        let flag = interrupt.clone();
-        engine.on_progress(move |_| {
-            if flag.swap(false, Ordering::SeqCst) {
-                Some(Dynamic::from("interrupted"))
-            } else {
-                None
-            }
-        });
-
+        let interrupt = Flag::new();
+        let budget = Budget {
+            flag: interrupt.clone(),
+            timeout: settings.timeout,
+            max_operations: Some(settings.max_operations.max(1)),
+        };
         let session = Rc::new(Session::new(settings.out_dir.clone()));
-        let script_dir = Rc::new(RefCell::new(None));
+        let place = Rc::new(RefCell::new(ScriptPlace::default()));
         let sources = Rc::new(RefCell::new(SourceMap::default()));
-        engine.set_module_resolver(Resolver::new(
-            script_dir.clone(),
-            sources.clone(),
-            session.clone(),
-        ));
+        engine.set_module_resolver(Resolver::new(place.clone(), sources.clone(), session.clone()));
         register_all(&mut engine, &session);
 
         // The prelude's functions are global: available without `import` everywhere.
@@ -103,12 +112,7 @@ impl Relmo {
             Err(e) => Some(e),
         };
         let show_ast = engine.compile("fn __relmo_show(x) { x.to_string() }").unwrap_or_default();
-        Relmo { engine, session, interrupt, script_dir, sources, show_ast, prelude_error }
-    }
-
-    fn set_script(&self, label: &str, text: &str, dir: Option<PathBuf>) {
-        self.sources.borrow_mut().insert(label, text);
-        *self.script_dir.borrow_mut() = dir;
+        Relmo { engine, session, interrupt, budget, place, sources, show_ast, prelude_error }
     }
 
     /// Parse `text` as file `label`, or say where the syntax is wrong.
@@ -116,6 +120,8 @@ impl Relmo {
         if let Some(e) = &self.prelude_error {
             return Err(e.clone());
         }
+        // A byte-order mark is not part of the script (editors on Windows write one).
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         self.sources.borrow_mut().insert(label, text);
         let mut ast = self
             .engine
@@ -125,9 +131,9 @@ impl Relmo {
         Ok(ast)
     }
 
-    /// Read a script file (a missing file is a plain error).
+    /// Read a script file (a missing file is a plain error); see [`read_source`].
     pub fn read(path: &Path) -> Result<String, ScriptError> {
-        std::fs::read_to_string(path).map_err(|e| {
+        read_source(path).map_err(|e| {
             ScriptError::plain(&path.display().to_string(), format!("cannot read script: {e}"))
         })
     }
@@ -136,8 +142,7 @@ impl Relmo {
     pub fn run_file(&self, path: &Path) -> Result<Dynamic, ScriptError> {
         let label = path.display().to_string();
         let text = Self::read(path)?;
-        let dir = path.parent().map(Path::to_path_buf);
-        self.set_script(&label, &text, dir);
+        self.set_script_file(Some(path));
         let ast = self.compile(&label, &text)?;
         let mut scope = Scope::new();
         self.eval_ast(&label, &mut scope, &ast)
@@ -153,7 +158,8 @@ impl Relmo {
         if let Some(e) = &self.prelude_error {
             return Err(e.clone());
         }
-        self.interrupt.store(false, Ordering::SeqCst);
+        self.interrupt.lower();
+        let _budget = interrupt::install(&self.budget);
         self.engine
             .eval_ast_with_scope::<Dynamic>(scope, ast)
             .map_err(|e| ScriptError::from_eval(label, &e, &self.sources.borrow()))
@@ -162,14 +168,15 @@ impl Relmo {
     /// Evaluate a snippet (`relmo eval`, a REPL line) in `scope`; imports resolve in the
     /// current directory.
     pub fn eval(&self, label: &str, scope: &mut Scope, code: &str) -> Result<Dynamic, ScriptError> {
-        self.set_script(label, code, None);
+        self.set_script_file(None);
         let ast = self.compile(label, code)?;
         self.eval_ast(label, scope, &ast)
     }
 
-    /// Point file-relative imports at `dir` (the REPL's `:load`).
-    pub fn set_script_dir(&self, dir: Option<PathBuf>) {
-        *self.script_dir.borrow_mut() = dir;
+    /// The script file being run (`None`: a snippet): its imports resolve in its folder, and
+    /// importing it again is a cycle. The REPL's `:load` sets it and clears it after.
+    pub fn set_script_file(&self, file: Option<&Path>) {
+        *self.place.borrow_mut() = ScriptPlace::of(file);
     }
 
     /// Remember a source text for error messages.
@@ -272,10 +279,39 @@ pub struct FunctionDoc {
     pub doc: String,
 }
 
+/// The text of a script or module file: at most [`limits::MAX_SCRIPT_BYTES`] (so that
+/// `/dev/zero` is refused, not read until memory runs out), UTF-8, a leading byte-order mark
+/// dropped.
+pub fn read_source(path: &Path) -> std::io::Result<String> {
+    let file = std::fs::File::open(path)?;
+    let mut bytes = Vec::new();
+    file.take(limits::MAX_SCRIPT_BYTES as u64 + 1).read_to_end(&mut bytes)?;
+    if bytes.len() > limits::MAX_SCRIPT_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than the limit of {} bytes", limits::MAX_SCRIPT_BYTES),
+        ));
+    }
+    let mut text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not valid UTF-8 text (line {line}, byte {at})"),
+        )
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
+}
+
 /// Register every relmo type and function. Each exposed type has its own file; add new
 /// ones here.
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     register_errors(engine);
+    register_limits(engine);
+    super::callbacks::register(engine);
     super::vecmat::register(engine, session);
     super::units::register(engine, session);
     super::cr3bp::register(engine, session);
@@ -309,6 +345,29 @@ fn register_errors(engine: &mut Engine) {
         "The function that failed.",
         |e: &mut Failure| { Ok(e.function.to_string()) }
     );
+}
+
+/// `limits()`: the limit set, documented in `relmo doc limits`.
+fn register_limits(engine: &mut Engine) {
+    let doc = format!(
+        "The limits of a run, as a map of name to value (checked before anything is \
+         allocated):\n{}",
+        limits::describe()
+    );
+    reg!(engine, "limits", ["map"], &doc, || {
+        let mut m = rhai::Map::new();
+        let int = |n: usize| Dynamic::from_int(n as rhai::INT);
+        m.insert("components".into(), int(limits::MAX_COMPONENTS));
+        m.insert("points".into(), int(*limits::POINTS.end()));
+        m.insert("candidates".into(), int(limits::MAX_CANDIDATES));
+        m.insert("scan_pairs".into(), int(limits::MAX_SCAN_PAIRS));
+        m.insert("segments".into(), int(limits::MAX_SEGMENTS));
+        m.insert("array_items".into(), int(limits::MAX_ARRAY_ITEMS));
+        m.insert("map_items".into(), int(limits::MAX_MAP_ITEMS));
+        m.insert("string_bytes".into(), int(limits::MAX_STRING_BYTES));
+        m.insert("script_bytes".into(), int(limits::MAX_SCRIPT_BYTES));
+        Ok(m)
+    });
 }
 
 fn register_checks(engine: &mut Engine, session: &Rc<Session>) {

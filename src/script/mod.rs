@@ -9,6 +9,7 @@
 //! | [`session`] | state the bindings share: output files, checks, caches (`:clear`) |
 //! | [`errors`] | typed failures, the panic guard, `file:line:col` messages with a caret |
 //! | [`convert`] | `Vec`/`Mat` values; readers of numbers, vectors, states, indices |
+//! | [`limits`] | the one limit set: sizes, counts, script bytes, operation budget |
 //! | [`options`] | option maps: numbers, counts, pixels, sizes, one meaning each |
 //! | [`vecmat`] | the functions and operators of `Vec` and `Mat` |
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
@@ -23,6 +24,7 @@
 //! | [`transfer`] | E&B single shooting: `g.shoot` -> `Transfer` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through [`crate::plot`] |
 //! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes` |
+//! | [`callbacks`] | `sort`, `sort_by`, `dedup` with a comparator that raise its errors |
 //! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 //!
@@ -116,6 +118,7 @@ pub fn doc_comments(doc: &str) -> Vec<String> {
     doc.lines().map(|l| format!("/// {l}")).collect()
 }
 
+pub mod callbacks;
 pub mod checks;
 pub mod convert;
 pub mod cr3bp;
@@ -124,6 +127,7 @@ pub mod engine;
 pub mod errors;
 pub mod figures;
 pub mod kepler;
+pub mod limits;
 pub mod lqr;
 pub mod modes;
 pub mod options;

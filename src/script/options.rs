@@ -17,9 +17,7 @@ use super::errors::{runtime_error, RhaiResult};
 use rhai::{Dynamic, Map};
 use std::ops::RangeInclusive;
 
-/// The range of every sample count (`points`, `samples`): at least the two ends, at most a
-/// million samples (a few tens of MB of states).
-pub const POINTS: RangeInclusive<usize> = 2..=1_000_000;
+pub use super::limits::POINTS;
 
 /// Width and height of a figure, pixels (as the plot module accepts).
 pub const FIGURE_PIXELS: RangeInclusive<u32> = 100..=20_000;

@@ -120,6 +120,12 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Consta
                 "reinit_every = {every} must be a positive number of orbits"
             )));
         }
+        super::limits::at_most(
+            "reinit_every segments",
+            (orbits / every).ceil() as usize,
+            super::limits::MAX_SEGMENTS,
+            "segments",
+        )?;
         let mut k = 1.0;
         while k * every * period < t_end * (1.0 - 1e-12) {
             reinit.push(k * every * period);

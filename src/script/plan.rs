@@ -101,6 +101,7 @@ fn candidates(o: &Options) -> RhaiResult<Vec<f64>> {
         if o.has("from") || o.has("to") || o.has("points") {
             return Err(runtime_error("give either `times` or `from`/`to`/`points`, not both"));
         }
+        super::limits::at_most("times", times.len(), super::limits::MAX_CANDIDATES, "times")?;
         return Ok(times);
     }
     grid(o.number("from")?, o.number("to")?, o.count("points", 100, POINTS)?).script()
@@ -275,6 +276,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         TWO_BURN_SCAN_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
             let times = candidates(&Options::new(&map, &["from", "to", "points", "times"])?)?;
+            super::limits::scan_pairs(times.len())?;
             let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
             let (pairs, best) = two_burn_scan(m.inner.as_ref(), &c0, &c1, &times).script()?;
             let column = |f: fn(&PairCost) -> f64| Dynamic::from(floats(pairs.iter().map(f)));

@@ -1,6 +1,10 @@
-//! `import`: modules of the embedded `stdlib/` and plain relative files next to the script.
-//! Absolute paths and `..` are refused, so a script cannot read outside its folder.
+//! `import`: modules of the embedded `stdlib/` and plain relative files in the script's folder.
+//! A file is resolved by its canonical path, which must lie inside the script's folder (the
+//! current directory for snippets and the REPL): absolute paths, `..` and symbolic links
+//! leading out are refused, so a script cannot read outside its folder. A module that
+//! imports itself, directly or through others, is refused with the cycle.
 
+use super::engine::read_source;
 use super::errors::SourceMap;
 use super::session::Session;
 use rhai::{Engine, EvalAltResult, Module, ModuleResolver, Position, Scope, Shared};
@@ -19,56 +23,138 @@ pub fn stdlib_names() -> impl Iterator<Item = &'static str> {
     STDLIB.iter().map(|(name, _)| *name).filter(|n| *n != "prelude")
 }
 
+/// Where the running script is: its folder (imports resolve there) and its own file (so
+/// that importing it is a cycle).
+#[derive(Debug, Clone, Default)]
+pub struct ScriptPlace {
+    /// Folder of the script (`None`: the current directory).
+    pub dir: Option<PathBuf>,
+    /// The script file as given, if a file is running.
+    pub file: Option<PathBuf>,
+}
+
+impl ScriptPlace {
+    /// The place of script `file` (`None`: a snippet in the current directory).
+    pub fn of(file: Option<&Path>) -> Self {
+        ScriptPlace {
+            dir: file.and_then(Path::parent).map(Path::to_path_buf),
+            file: file.map(Path::to_path_buf),
+        }
+    }
+
+    /// The canonical folder imports must stay in.
+    fn root(&self) -> std::io::Result<PathBuf> {
+        match &self.dir {
+            Some(d) if !d.as_os_str().is_empty() => d.canonicalize(),
+            _ => Path::new(".").canonicalize(),
+        }
+    }
+}
+
+/// A module found: its key (canonical path), the name shown in messages, its text.
+struct Located {
+    key: PathBuf,
+    shown: String,
+    text: String,
+}
+
 /// Resolves `import "name"`.
 pub struct Resolver {
-    /// Folder of the running script (`None`: the current directory).
-    pub script_dir: Rc<RefCell<Option<PathBuf>>>,
+    place: Rc<RefCell<ScriptPlace>>,
     /// Where module sources are recorded for error messages.
-    pub sources: Rc<RefCell<SourceMap>>,
+    sources: Rc<RefCell<SourceMap>>,
     /// The session, which keeps the loaded modules.
     session: Rc<Session>,
+    /// The modules being loaded, outermost first (key, shown name).
+    loading: RefCell<Vec<(PathBuf, String)>>,
+}
+
+fn stdlib_list() -> String {
+    stdlib_names().collect::<Vec<_>>().join(", ")
 }
 
 impl Resolver {
-    /// A resolver sharing the engine's script folder, source map and session.
+    /// A resolver sharing the engine's script place, source map and session.
     pub fn new(
-        script_dir: Rc<RefCell<Option<PathBuf>>>,
+        place: Rc<RefCell<ScriptPlace>>,
         sources: Rc<RefCell<SourceMap>>,
         session: Rc<Session>,
     ) -> Self {
-        Resolver { script_dir, sources, session }
+        Resolver { place, sources, session, loading: RefCell::new(Vec::new()) }
     }
 
-    fn locate(&self, path: &str) -> Result<(String, String), String> {
+    fn locate(&self, path: &str) -> Result<Located, String> {
         let name = path.strip_suffix(".rhai").unwrap_or(path);
         if let Some((_, text)) = STDLIB.iter().find(|(n, _)| *n == name) {
-            return Ok((format!("stdlib/{name}.rhai"), text.to_string()));
+            let shown = format!("stdlib/{name}.rhai");
+            return Ok(Located { key: PathBuf::from(&shown), shown, text: text.to_string() });
         }
         let rel = Path::new(path);
         let refused = rel.is_absolute()
             || path.starts_with('/')
             || path.starts_with('\\')
             || path.contains(':')
+            || path.chars().any(char::is_control)
             || rel.components().any(|c| !matches!(c, Component::Normal(_)));
         if refused || path.is_empty() {
             return Err(format!(
-                "import \"{path}\" refused: import a stdlib module ({}) or a file next to the \
+                "import \"{}\" refused: import a stdlib module ({}) or a file next to the \
                  script by a plain relative name (no absolute paths, no `..`)",
-                stdlib_names().collect::<Vec<_>>().join(", ")
+                path.escape_debug(),
+                stdlib_list()
             ));
         }
-        let mut file = self.script_dir.borrow().clone().unwrap_or_default().join(rel);
+        let place = self.place.borrow().clone();
+        let mut file = place.dir.clone().unwrap_or_default().join(rel);
         if file.extension().is_none() {
             file.set_extension("rhai");
         }
-        match std::fs::read_to_string(&file) {
-            Ok(text) => Ok((file.display().to_string(), text)),
-            Err(e) => Err(format!(
+        let cannot = |e: std::io::Error| {
+            format!(
                 "import \"{path}\": cannot read {} ({e}); stdlib modules are: {}",
                 file.display(),
-                stdlib_names().collect::<Vec<_>>().join(", ")
-            )),
+                stdlib_list()
+            )
+        };
+        let root = place.root().map_err(cannot)?;
+        let key = file.canonicalize().map_err(cannot)?;
+        if !key.starts_with(&root) {
+            return Err(format!(
+                "import \"{path}\" refused: {} leads outside the script's folder (to {}); \
+                 symbolic links out of it are not followed",
+                file.display(),
+                key.display()
+            ));
         }
+        let shown = file.display().to_string();
+        let running = place.file.as_ref().and_then(|f| f.canonicalize().ok());
+        let in_progress = self.loading.borrow().iter().position(|(k, _)| *k == key);
+        if in_progress.is_some() || running.as_ref() == Some(&key) {
+            let mut chain: Vec<String> =
+                place.file.iter().map(|f| f.display().to_string()).collect();
+            chain.extend(self.loading.borrow().iter().map(|(_, s)| s.clone()));
+            chain.push(shown);
+            return Err(format!("import \"{path}\" refused: import cycle {}", chain.join(" -> ")));
+        }
+        let text = read_source(&key).map_err(cannot)?;
+        Ok(Located { key, shown, text })
+    }
+
+    fn load(
+        &self,
+        engine: &Engine,
+        path: &str,
+        found: Located,
+        pos: Position,
+    ) -> Result<Shared<Module>, Box<EvalAltResult>> {
+        self.sources.borrow_mut().insert_module(path, &found.shown, &found.text);
+        let mut ast = engine.compile(&found.text).map_err(|e| {
+            Box::new(EvalAltResult::ErrorInModule(path.to_string(), Box::new(e.into()), pos))
+        })?;
+        ast.set_source(found.shown.as_str());
+        let module = Module::eval_ast_as_new(Scope::new(), &ast, engine)
+            .map_err(|e| Box::new(EvalAltResult::ErrorInModule(path.to_string(), e, pos)))?;
+        Ok(module.into())
     }
 }
 
@@ -80,21 +166,18 @@ impl ModuleResolver for Resolver {
         path: &str,
         pos: Position,
     ) -> Result<Shared<Module>, Box<EvalAltResult>> {
-        let (file, text) = self
+        let found = self
             .locate(path)
             .map_err(|msg| Box::new(EvalAltResult::ErrorRuntime(msg.into(), pos)))?;
-        if let Some(m) = self.session.module(&file) {
+        let key = found.key.display().to_string();
+        if let Some(m) = self.session.module(&key) {
             return Ok(m);
         }
-        self.sources.borrow_mut().insert_module(path, &file, &text);
-        let mut ast = engine.compile(&text).map_err(|e| {
-            Box::new(EvalAltResult::ErrorInModule(path.to_string(), Box::new(e.into()), pos))
-        })?;
-        ast.set_source(file.as_str());
-        let module = Module::eval_ast_as_new(Scope::new(), &ast, engine)
-            .map_err(|e| Box::new(EvalAltResult::ErrorInModule(path.to_string(), e, pos)))?;
-        let module: Shared<Module> = module.into();
-        self.session.keep_module(&file, module.clone());
+        self.loading.borrow_mut().push((found.key.clone(), found.shown.clone()));
+        let loaded = self.load(engine, path, found, pos);
+        self.loading.borrow_mut().pop();
+        let module = loaded?;
+        self.session.keep_module(&key, module.clone());
         Ok(module)
     }
 }

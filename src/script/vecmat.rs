@@ -8,9 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use rhai::{Array, Dynamic, Engine, INT};
 use std::rc::Rc;
 
-/// Most components a `Vec` or `Mat` may have: rhai's array limit (`Relmo::new`), so `zeros` and
-/// `identity` cannot ask for more memory than an array may hold.
-pub const MAX_COMPONENTS: usize = 10_000_000;
+use super::limits::{components, MAX_COMPONENTS};
 
 fn same_len(a: &DVector<f64>, b: &DVector<f64>, op: &str) -> RhaiResult<()> {
     if a.len() == b.len() {
@@ -36,7 +34,9 @@ fn size(n: INT, max: usize) -> RhaiResult<usize> {
     if (0..=max).contains(&n) {
         Ok(n as usize)
     } else {
-        Err(runtime_error(format!("n = {n} must be in 0..={max}")))
+        Err(runtime_error(format!(
+            "n = {n} must be in 0..={max} (the limit of Vec/Mat components; `relmo doc limits`)"
+        )))
     }
 }
 
@@ -159,6 +159,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         |rows: Array| matrix(&Dynamic::from_array(rows), "mat").map(Matrix)
     );
     reg!(engine, "identity", ["n: int", "Mat"], "The n x n identity matrix.", |n: INT| {
+        // n is bounded before n*n is formed, which could wrap.
         let n = size(n, (MAX_COMPONENTS as f64).sqrt() as usize)?;
         Ok(Matrix(DMatrix::identity(n, n)))
     });
@@ -262,13 +263,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
                 b.0.ncols()
             )));
         }
-        if a.0.nrows().saturating_mul(b.0.ncols()) > MAX_COMPONENTS {
-            return Err(runtime_error(format!(
-                "Mat * Mat: a {}x{} product has more than {MAX_COMPONENTS} components",
-                a.0.nrows(),
-                b.0.ncols()
-            )));
-        }
+        components("Mat * Mat", a.0.nrows(), b.0.ncols())?;
         Ok(Matrix(&a.0 * &b.0))
     });
     op!(engine, "*", |a: &mut Matrix, v: Vector| {
