@@ -1,6 +1,7 @@
 //! The interactive REPL (rustyline): history, multi-line input, completion, hints, and
 //! `:commands`. When stdin is not a terminal it reads plain lines, so a pipe can drive it.
 
+use relmo::script::limits::MAX_SCRIPT_BYTES;
 use relmo::script::resolver::stdlib_names;
 use relmo::script::Relmo;
 use rhai::{Engine, Scope, AST};
@@ -11,11 +12,10 @@ use rustyline::hint::{Hinter, HistoryHinter};
 use rustyline::validate::{ValidationContext, ValidationResult, Validator};
 use rustyline::{Config, Context, Editor, Helper};
 use std::cell::RefCell;
-use std::io::{BufRead, IsTerminal, Write};
+use std::io::{BufRead, IsTerminal, Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::rc::Rc;
-use std::sync::atomic::Ordering;
 
 const COMMANDS: &[&str] = &[":help", ":vars", ":load", ":clear", ":quit"];
 
@@ -206,9 +206,9 @@ impl Session {
                     let path = PathBuf::from(arg);
                     match Relmo::read(&path) {
                         Ok(text) => {
-                            self.relmo.set_script_dir(path.parent().map(|p| p.to_path_buf()));
+                            self.relmo.set_script_file(Some(&path));
                             self.run_code(&path.display().to_string(), &text);
-                            self.relmo.set_script_dir(None);
+                            self.relmo.set_script_file(None);
                         }
                         Err(e) => eprintln!("error: {e}"),
                     }
@@ -238,9 +238,9 @@ fn history_path() -> Option<PathBuf> {
 /// Run the REPL until `:quit` or end of input.
 pub fn run(relmo: Relmo) -> ExitCode {
     let flag = relmo.interrupt.clone();
-    // Ctrl-C while a script runs stops it at its next operation; at the prompt rustyline
-    // handles the key itself.
-    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    // Ctrl-C while a script runs stops it at its next operation, or native work at its next
+    // poll; at the prompt rustyline handles the key itself.
+    let _ = ctrlc::set_handler(move || flag.raise());
     let words: Vec<String> = relmo
         .functions()
         .into_iter()
@@ -262,11 +262,71 @@ pub fn run(relmo: Relmo) -> ExitCode {
     }
 }
 
+/// One line of piped input: its text, or why it is skipped.
+enum Line {
+    Text(String),
+    End,
+    Skipped(String),
+}
+
+/// Read one line (at most [`MAX_SCRIPT_BYTES`]) from `input`. A line that is not UTF-8 or too
+/// long is skipped with the reason, so the rest of the input is still evaluated.
+fn read_line(input: &mut impl BufRead, number: usize) -> Line {
+    let mut bytes = Vec::new();
+    let limit = MAX_SCRIPT_BYTES as u64 + 1;
+    match input.by_ref().take(limit).read_until(b'\n', &mut bytes) {
+        Ok(0) => return Line::End,
+        Ok(_) => {}
+        Err(e) => return Line::Skipped(format!("<repl>: input line {number}: {e}")),
+    }
+    if bytes.len() > MAX_SCRIPT_BYTES {
+        // Drop the rest of the line without holding it.
+        let mut rest = Vec::new();
+        while input.by_ref().take(1 << 16).read_until(b'\n', &mut rest).is_ok_and(|n| n > 0) {
+            if rest.ends_with(b"\n") {
+                break;
+            }
+            rest.clear();
+        }
+        return Line::Skipped(format!(
+            "<repl>: input line {number} is longer than the limit of {MAX_SCRIPT_BYTES} bytes; \
+             skipped"
+        ));
+    }
+    while bytes.last().is_some_and(|b| *b == b'\n' || *b == b'\r') {
+        bytes.pop();
+    }
+    match String::from_utf8(bytes) {
+        Ok(text) => Line::Text(text),
+        Err(e) => Line::Skipped(format!(
+            "<repl>: input line {number} is not valid UTF-8 (byte {:#04x} at offset {}); skipped",
+            e.as_bytes()[e.utf8_error().valid_up_to()],
+            e.utf8_error().valid_up_to()
+        )),
+    }
+}
+
 fn piped(session: &mut Session) -> ExitCode {
     let parser = Engine::new_raw();
     let mut buffer = String::new();
-    for line in std::io::stdin().lock().lines() {
-        let Ok(line) = line else { break };
+    let mut input = std::io::stdin().lock();
+    for number in 1.. {
+        let line = match read_line(&mut input, number) {
+            Line::Text(line) => line,
+            Line::End => break,
+            Line::Skipped(why) => {
+                eprintln!("error: {why}");
+                continue;
+            }
+        };
+        if buffer.len() + line.len() > MAX_SCRIPT_BYTES {
+            eprintln!(
+                "error: <repl>: unfinished input longer than the limit of {MAX_SCRIPT_BYTES} \
+                 bytes; dropped"
+            );
+            buffer.clear();
+            continue;
+        }
         buffer.push_str(&line);
         buffer.push('\n');
         if !buffer.trim_start().starts_with(':') && is_incomplete(&parser, &buffer) {
@@ -309,9 +369,11 @@ fn interactive(session: &mut Session, words: Vec<String>) -> ExitCode {
         "relmo {} — relative-motion REPL. :help for help, :quit to leave.",
         env!("CARGO_PKG_VERSION")
     );
+    let mut bad_inputs = 0;
     loop {
         match editor.readline("relmo> ") {
             Ok(line) => {
+                bad_inputs = 0;
                 let _ = editor.add_history_entry(line.as_str());
                 if let Step::Quit = session.handle(&line) {
                     break;
@@ -320,6 +382,15 @@ fn interactive(session: &mut Session, words: Vec<String>) -> ExitCode {
             }
             Err(ReadlineError::Interrupted) => continue,
             Err(ReadlineError::Eof) => break,
+            // Bytes that are not UTF-8 (a paste from elsewhere): drop them, keep the session.
+            Err(ReadlineError::Io(e)) if e.kind() == std::io::ErrorKind::InvalidData => {
+                eprintln!("error: the input was not valid UTF-8; it was dropped");
+                bad_inputs += 1;
+                if bad_inputs > 100 {
+                    eprintln!("error: the terminal keeps sending invalid input; leaving");
+                    break;
+                }
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 break;

@@ -6,6 +6,7 @@
 
 use crate::astro;
 use crate::astro::control::shooting::ShootingFailure;
+use crate::astro::interrupt::Stop;
 use crate::output::OutputError;
 use crate::plot::PlotError;
 use rhai::{Dynamic, EvalAltResult, ParseError, Position};
@@ -98,6 +99,7 @@ impl fmt::Display for Failure {
     /// what failed ("singular geometric element set: ...") and the position shows the call.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let text = match &self.cause {
+            Cause::Core(astro::Error::Stopped(stop)) => return write!(f, "{}", stopped(stop)),
             Cause::Core(e) => return write!(f, "{e}"),
             Cause::Shooting(e) => return write!(f, "{e}"),
             Cause::Internal(what) => {
@@ -116,6 +118,18 @@ impl fmt::Display for Failure {
         } else {
             write!(f, "{}: {text}", self.function)
         }
+    }
+}
+
+/// The words for work stopped from outside, with what to change.
+pub fn stopped(stop: &Stop) -> String {
+    match stop {
+        Stop::Interrupted => "interrupted".to_string(),
+        Stop::TimeLimit { .. } => format!("{stop}: raise it with --timeout SECONDS"),
+        Stop::OperationLimit { .. } => format!(
+            "{stop}: the script and the native work it started ran too many operations (a \
+             runaway loop?); raise it with --max-ops N"
+        ),
     }
 }
 
@@ -220,6 +234,24 @@ pub fn guard_operator<T>(op: &'static str, body: impl FnOnce() -> RhaiResult<T>)
     run_guarded(op, false, body)
 }
 
+/// A place past the last line or column rhai counts (65535).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Beyond {
+    /// Somewhere after line 65535.
+    Line,
+    /// Somewhere after column 65535 of the line.
+    Column,
+}
+
+impl fmt::Display for Beyond {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Beyond::Line => write!(f, "beyond line {RHAI_MAX}"),
+            Beyond::Column => write!(f, "beyond column {RHAI_MAX}"),
+        }
+    }
+}
+
 /// A script failure ready to print: where, what, and the offending line.
 #[derive(Debug, Clone)]
 pub struct ScriptError {
@@ -233,6 +265,9 @@ pub struct ScriptError {
     pub message: String,
     /// The source line at `line`, if available.
     pub source_line: Option<String>,
+    /// When the place is past what rhai counts (line or column 65535) and could not be found
+    /// in the source.
+    pub beyond: Option<Beyond>,
     /// The typed error a binding raised, if a binding failed (not for syntax errors, rhai's
     /// own errors or a script's `throw`).
     pub failure: Option<Box<Failure>>,
@@ -247,15 +282,41 @@ impl ScriptError {
             column: None,
             message: message.into(),
             source_line: None,
+            beyond: None,
             failure: None,
         }
     }
 
     fn at(file: &str, pos: Position, message: String, sources: &SourceMap) -> Self {
-        let line = pos.line();
+        let (mut line, mut column) = (pos.line(), pos.position());
+        let mut beyond = None;
+        // rhai counts lines and columns in 16 bits and stops at the largest: the real place
+        // is at or after it. Look for the name the message is about there; else say so.
+        let text = sources.files.get(file).map(String::as_str).unwrap_or_default();
+        let token = subject(&message);
+        if line == Some(RHAI_MAX) {
+            match token.and_then(|t| find_after_line(text, t, column)) {
+                Some(l) => line = Some(l),
+                None => (line, column, beyond) = (None, None, Some(Beyond::Line)),
+            }
+        }
+        if column == Some(RHAI_MAX) {
+            let src = line.and_then(|l| sources.line(file, l)).unwrap_or_default();
+            match token.and_then(|t| find_after_column(&src, t)) {
+                Some(c) => column = Some(c),
+                None => (column, beyond) = (None, Some(Beyond::Column)),
+            }
+        }
         let source_line = line.and_then(|l| sources.line(file, l));
-        let column = pos.position();
-        ScriptError { file: file.to_string(), line, column, message, source_line, failure: None }
+        ScriptError {
+            file: file.to_string(),
+            line,
+            column,
+            message,
+            source_line,
+            beyond,
+            failure: None,
+        }
     }
 
     /// The core error behind this failure, if the domain core raised it.
@@ -280,7 +341,11 @@ impl ScriptError {
                     if !src.is_empty() {
                         file = src.clone();
                     }
-                    trail.push(format!("in call to `{name}`"));
+                    if name.starts_with("anon$") {
+                        trail.push("in a closure".to_string());
+                    } else {
+                        trail.push(format!("in call to `{name}`"));
+                    }
                     err = inner;
                 }
                 EvalAltResult::ErrorInModule(name, inner, _) => {
@@ -318,7 +383,10 @@ fn describe(err: &EvalAltResult) -> String {
              raise it with --max-ops N"
                 .to_string()
         }
-        EvalAltResult::ErrorTerminated(_, _) => "interrupted".to_string(),
+        EvalAltResult::ErrorTerminated(token, _) => token
+            .clone()
+            .try_cast::<Stop>()
+            .map_or_else(|| "interrupted".to_string(), |s| stopped(&s)),
         EvalAltResult::ErrorFunctionNotFound(sig, _) => {
             format!("function not found: {sig} (see `relmo doc` or `:help` for signatures)")
         }
@@ -337,26 +405,96 @@ fn describe(err: &EvalAltResult) -> String {
 
 impl fmt::Display for ScriptError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let beyond = self.beyond.map(|b| format!("{b}: ")).unwrap_or_default();
         match (self.line, self.column) {
             (Some(l), Some(c)) => write!(f, "{}:{}:{}: {}", self.file, l, c, self.message)?,
-            (Some(l), None) => write!(f, "{}:{}: {}", self.file, l, self.message)?,
-            _ => write!(f, "{}: {}", self.file, self.message)?,
+            (Some(l), None) => write!(f, "{}:{}: {beyond}{}", self.file, l, self.message)?,
+            _ => write!(f, "{}: {beyond}{}", self.file, self.message)?,
         }
-        if let (Some(l), Some(src)) = (self.line, &self.source_line) {
+        if let (Some(l), Some(src), Some(c)) = (self.line, &self.source_line, self.column) {
             let gutter = format!("{l}");
-            write!(f, "\n {gutter} | {src}")?;
-            if let Some(c) = self.column {
-                // Keep tabs so the caret lines up under the same characters.
-                let pad: String = src
-                    .chars()
-                    .take(c.saturating_sub(1))
-                    .map(|ch| if ch == '\t' { '\t' } else { ' ' })
-                    .collect();
-                write!(f, "\n {} | {}^", " ".repeat(gutter.len()), pad)?;
-            }
+            let (shown, at) = excerpt(src, c);
+            write!(f, "\n {gutter} | {shown}")?;
+            // Keep tabs so the caret lines up under the same characters.
+            let pad: String =
+                shown.chars().take(at).map(|ch| if ch == '\t' { '\t' } else { ' ' }).collect();
+            write!(f, "\n {} | {}^", " ".repeat(gutter.len()), pad)?;
         }
         Ok(())
     }
+}
+
+/// The largest line or column rhai counts (16 bits); a place at it may lie further on.
+const RHAI_MAX: usize = u16::MAX as usize;
+
+/// Characters of a quoted source line shown on either side of the column.
+const EXCERPT_HALF: usize = 60;
+
+/// The part of `line` to quote around 1-based column `column` (at most about 120 characters,
+/// with `...` where it is cut) and the caret's 0-based character offset in it.
+fn excerpt(line: &str, column: usize) -> (String, usize) {
+    let chars: Vec<char> = line.chars().collect();
+    let at = column.saturating_sub(1).min(chars.len());
+    if chars.len() <= 2 * EXCERPT_HALF {
+        return (line.to_string(), at);
+    }
+    let start = at.saturating_sub(EXCERPT_HALF);
+    let end = (at + EXCERPT_HALF).min(chars.len());
+    let mut shown = String::new();
+    if start > 0 {
+        shown.push_str("...");
+    }
+    shown.extend(&chars[start..end]);
+    if end < chars.len() {
+        shown.push_str("...");
+    }
+    (shown, at - start + if start > 0 { 3 } else { 0 })
+}
+
+/// The name a message is about (`Variable not found: x`, `function not found: f (i64)`,
+/// `Unexpected '*'`).
+fn subject(message: &str) -> Option<&str> {
+    if let Some(rest) = message.strip_prefix("Unexpected '") {
+        return rest.split_once('\'').map(|(token, _)| token).filter(|t| !t.is_empty());
+    }
+    let rest = &message[message.find("not found: ")? + "not found: ".len()..];
+    let end = rest.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(rest.len());
+    (end > 0).then(|| &rest[..end])
+}
+
+/// The one line at or after line 65535 where `token` starts at `column` (as rhai counted
+/// it), if exactly one does.
+fn find_after_line(text: &str, token: &str, column: Option<usize>) -> Option<usize> {
+    let column = column?;
+    let mut hits = text.lines().enumerate().skip(RHAI_MAX - 1).filter(|(_, l)| {
+        if column == RHAI_MAX {
+            find_after_column(l, token).is_some()
+        } else {
+            starts_at(l, column - 1, token)
+        }
+    });
+    let (i, _) = hits.next()?;
+    hits.next().is_none().then_some(i + 1)
+}
+
+/// The one 1-based column at or after 65535 of `line` where `token` starts, if exactly one.
+fn find_after_column(line: &str, token: &str) -> Option<usize> {
+    let chars: Vec<char> = line.chars().collect();
+    let word = |i: usize| chars.get(i).is_some_and(|c| c.is_alphanumeric() || *c == '_');
+    let mut hits = (RHAI_MAX - 1..chars.len()).filter(|&i| {
+        chars[i..].iter().take(token.chars().count()).copied().eq(token.chars())
+            && !word(i + token.chars().count())
+            && (i == 0 || !word(i - 1))
+    });
+    let i = hits.next()?;
+    hits.next().is_none().then_some(i + 1)
+}
+
+/// Whether `token` starts at 0-based character `at` of `line` as a whole word.
+fn starts_at(line: &str, at: usize, token: &str) -> bool {
+    let mut rest = line.chars().skip(at);
+    token.chars().all(|t| rest.next() == Some(t))
+        && !rest.next().is_some_and(|c| c.is_alphanumeric() || c == '_')
 }
 
 /// Source texts by file name, so errors can quote the offending line.
