@@ -288,6 +288,7 @@ impl ScriptError {
     }
 
     fn at(file: &str, pos: Position, message: String, sources: &SourceMap) -> Self {
+        let message = readable_numbers(&message);
         let (mut line, mut column) = (pos.line(), pos.position());
         let mut beyond = None;
         // rhai counts lines and columns in 16 bits and stops at the largest: the real place
@@ -424,6 +425,37 @@ impl fmt::Display for ScriptError {
     }
 }
 
+/// `message` with every number of more than 17 digits (`1e300` printed in full by `{}`,
+/// `1e-300` as 300 zeros) written short (`1e300`); text inside double quotes (names the
+/// user gave) is left alone.
+fn readable_numbers(message: &str) -> String {
+    let chars: Vec<char> = message.chars().collect();
+    let mut out = String::with_capacity(message.len());
+    let (mut i, mut quoted) = (0, false);
+    while i < chars.len() {
+        let c = chars[i];
+        let starts_number = c.is_ascii_digit() && (i == 0 || !chars[i - 1].is_alphanumeric());
+        if quoted || !starts_number {
+            quoted ^= c == '"';
+            out.push(c);
+            i += 1;
+            continue;
+        }
+        let end = (i..chars.len())
+            .find(|&j| !(chars[j].is_ascii_digit() || chars[j] == '.'))
+            .unwrap_or(chars.len());
+        let token: String = chars[i..end].iter().collect();
+        let digits = token.chars().filter(char::is_ascii_digit).count();
+        let exponent = chars.get(end).is_some_and(|c| *c == 'e' || *c == 'E');
+        match token.parse::<f64>() {
+            Ok(x) if digits > 17 && !exponent => out.push_str(&super::checks::fmt_num(x)),
+            _ => out.push_str(&token),
+        }
+        i = end;
+    }
+    out
+}
+
 /// The largest line or column rhai counts (16 bits); a place at it may lie further on.
 const RHAI_MAX: usize = u16::MAX as usize;
 
@@ -529,6 +561,16 @@ impl SourceMap {
 mod tests {
     use crate::script::{Relmo, Settings};
     use rhai::Scope;
+
+    #[test]
+    fn long_numbers_in_messages_are_written_short() {
+        let huge = format!("Psi(t = {}) has condition number inf", 1e300);
+        assert_eq!(super::readable_numbers(&huge), "Psi(t = 1e300) has condition number inf");
+        let tiny = format!("mu = {} and -{}", 1e-300, 2.5e-30);
+        assert_eq!(super::readable_numbers(&tiny), "mu = 1e-300 and -2.5e-30");
+        let kept = "t = 3.25, n = 1000000, file \"123456789012345678901.svg\", x1e5 12345678901234567";
+        assert_eq!(super::readable_numbers(kept), kept);
+    }
 
     #[test]
     fn a_panicking_binding_is_a_positioned_internal_error() {
