@@ -11,6 +11,7 @@
 //! | [`convert`] | `Vec`/`Mat` values; readers of numbers, vectors, states, indices |
 //! | [`limits`] | the one limit set: sizes, counts, script bytes, operation budget |
 //! | [`options`] | option maps: numbers, counts, pixels, sizes, one meaning each |
+//! | [`finite`] | no silent NaN: every result checked, finite inputs, times near the epoch |
 //! | [`vecmat`] | the functions and operators of `Vec` and `Mat` |
 //! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
@@ -41,7 +42,8 @@
 /// last), a doc text (a literal or a `const`; one line per doc line), optionally the session
 /// (an `&Rc<Session>` the closure keeps a clone of, under the same name), and a closure
 /// returning `RhaiResult`. The body runs inside [`errors::guard`], so its errors name the
-/// function and a panic becomes a positioned internal error.
+/// function and a panic becomes a positioned internal error; its value passes
+/// [`finite::result`], so a NaN or infinity in it is an error naming the function.
 ///
 /// `reg!(engine, to_string, ["x: T", "string"], doc, |x: &mut T| body)` registers `to_string`
 /// and `to_debug` with the same body.
@@ -57,14 +59,16 @@ macro_rules! reg {
             .with_params_info([$($param),*])
             .with_comments($crate::script::doc_comments($doc))
             .register_into_engine($engine, move |$($a: $t),*| {
-                $crate::script::errors::guard($name, || $body)
+                $crate::script::errors::guard($name, || $crate::script::finite::result(|| $body))
             });
     }};
     ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, || $body:expr) => {{
         rhai::FuncRegistration::new($name)
             .with_params_info([$($param),*])
             .with_comments($crate::script::doc_comments($doc))
-            .register_into_engine($engine, move || $crate::script::errors::guard($name, || $body));
+            .register_into_engine($engine, move || {
+                $crate::script::errors::guard($name, || $crate::script::finite::result(|| $body))
+            });
     }};
     ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, $session:ident,
      |$($a:ident : $t:ty),*| $body:expr) => {{
@@ -78,7 +82,7 @@ macro_rules! reg {
     }};
 }
 
-/// Register a documented property getter `obj.prop`.
+/// Register a documented property getter `obj.prop` (guarded and checked as [`reg!`]).
 macro_rules! getter {
     ($engine:expr, $owner:literal, $prop:literal, $ret:literal, $doc:expr,
      |$s:ident : $t:ty| $body:expr) => {{
@@ -86,7 +90,7 @@ macro_rules! getter {
             .with_params_info([concat!("self: ", $owner), $ret])
             .with_comments($crate::script::doc_comments($doc))
             .register_into_engine($engine, move |$s: $t| {
-                $crate::script::errors::guard($prop, || $body)
+                $crate::script::errors::guard($prop, || $crate::script::finite::result(|| $body))
             });
     }};
 }
@@ -94,11 +98,14 @@ macro_rules! getter {
 /// Register an operator (`op!(engine, "+", |a: A, b: B| body)`) or an indexer
 /// (`op!(engine, get, |a: A, i: INT| body)`, `op!(engine, set, |a: A, i: INT, x: X| body)`)
 /// whose body returns `RhaiResult`, through [`errors::guard_operator`]: a panic becomes an
-/// internal error; the messages name their operands themselves ("Vec + Vec: ...").
+/// internal error; the messages name their operands themselves ("Vec + Vec: ..."). Results
+/// pass [`finite::operator_result`] as those of [`reg!`] (`Vec * 1e308` is an error, not inf).
 macro_rules! op {
     ($engine:expr, get, |$a:ident : $t:ty, $i:ident : $it:ty| $body:expr) => {{
         $engine.register_indexer_get(move |$a: $t, $i: $it| {
-            $crate::script::errors::guard_operator("[]", || $body)
+            $crate::script::errors::guard_operator("[]", || {
+                $crate::script::finite::operator_result("[]", || $body)
+            })
         });
     }};
     ($engine:expr, set, |$a:ident : $t:ty, $i:ident : $it:ty, $x:ident : $xt:ty| $body:expr) => {{
@@ -108,7 +115,9 @@ macro_rules! op {
     }};
     ($engine:expr, $op:literal, |$($a:ident : $t:ty),*| $body:expr) => {{
         $engine.register_fn($op, move |$($a: $t),*| {
-            $crate::script::errors::guard_operator($op, || $body)
+            $crate::script::errors::guard_operator($op, || {
+                $crate::script::finite::operator_result($op, || $body)
+            })
         });
     }};
 }
@@ -126,6 +135,7 @@ pub mod elements;
 pub mod engine;
 pub mod errors;
 pub mod figures;
+pub mod finite;
 pub mod kepler;
 pub mod limits;
 pub mod lqr;
