@@ -14,6 +14,7 @@ mod integrate;
 mod j2_constants;
 mod kepler_core;
 mod kepler_modes;
+mod no_silent_nan;
 mod plot;
 mod prelude;
 mod script_basics;

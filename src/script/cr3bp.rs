@@ -2,9 +2,11 @@
 //! libration points, propagation and Jacobi constant. The script type `Cr3bp` is the core's
 //! `Cr3bpModel`, registered as it is.
 
-use super::convert::{number, state, Vector};
+use super::convert::{finite, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::finite::{finite_state, time};
 use super::options::{count, Options, POINTS};
+use super::periodic::SYNODIC_PERIOD_TU;
 use super::session::Session;
 use crate::astro::constants::{CR3BP_SYSTEMS, DAY};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
@@ -60,7 +62,17 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "jacobi",
         ["system: Cr3bp", "state: Vec", "float"],
         "Jacobi constant C = 2U - v^2 of a rotating-frame state.",
-        |s: &mut Cr3bpModel, x: Dynamic| Ok(s.dynamics.jacobi(&state(&x, "state")?))
+        |s: &mut Cr3bpModel, x: Dynamic| {
+            let x = finite_state(&x, "state")?;
+            let c = s.dynamics.jacobi(&x);
+            if !c.is_finite() {
+                return Err(runtime_error(format!(
+                    "state {} is at a primary, where the potential is singular",
+                    Vector::from(&x)
+                )));
+            }
+            Ok(c)
+        }
     );
     reg!(
         engine,
@@ -69,8 +81,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Propagate a rotating-frame state by t TU (negative: backward), DOP853 at the default \
          tolerances (rtol = atol = 1e-12).",
         |s: &mut Cr3bpModel, x: Dynamic, t: Dynamic| {
-            let x0 = state(&x, "state")?;
-            let t = number(&t, "t")?;
+            let x0 = finite_state(&x, "state")?;
+            let t = time(&t, "t", 0.0, SYNODIC_PERIOD_TU, "TU")?;
             let opts = IntegrationOptions::default();
             let sol = integrate::propagate(&s.dynamics, 0.0, x0, t, &opts).script()?;
             Ok(Vector::from(sol.final_state()))
@@ -83,8 +95,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "States at `points` evenly spaced times over [0, t] TU (for plotting), from one dense \
          solve.",
         |s: &mut Cr3bpModel, x: Dynamic, t: Dynamic, points: Dynamic| {
-            let x0 = state(&x, "state")?;
-            let t = number(&t, "t")?;
+            let x0 = finite_state(&x, "state")?;
+            let t = time(&t, "t", 0.0, SYNODIC_PERIOD_TU, "TU")?;
             let points = count(&points, "points", POINTS)?;
             let opts = IntegrationOptions::default();
             let sol = integrate::propagate(&s.dynamics, 0.0, x0, t, &opts).script()?;
@@ -101,28 +113,32 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "to_km",
         ["system: Cr3bp", "state: Vec", "Vec"],
         "A nondimensional state in km and km/s.",
-        |s: &mut Cr3bpModel, x: Dynamic| Ok(Vector::from(&s.state_to_km(&state(&x, "state")?)))
+        |s: &mut Cr3bpModel, x: Dynamic| Ok(Vector::from(
+            &s.state_to_km(&finite_state(&x, "state")?)
+        ))
     );
     reg!(
         engine,
         "from_km",
         ["system: Cr3bp", "state: Vec", "Vec"],
         "A state in km and km/s made nondimensional.",
-        |s: &mut Cr3bpModel, x: Dynamic| Ok(Vector::from(&s.state_from_km(&state(&x, "state")?)))
+        |s: &mut Cr3bpModel, x: Dynamic| Ok(Vector::from(
+            &s.state_from_km(&finite_state(&x, "state")?)
+        ))
     );
     reg!(
         engine,
         "tu_to_days",
         ["system: Cr3bp", "t: float", "float"],
         "TU to days.",
-        |s: &mut Cr3bpModel, t: Dynamic| Ok(s.tu_to_days(number(&t, "t")?))
+        |s: &mut Cr3bpModel, t: Dynamic| Ok(s.tu_to_days(finite(&t, "t")?))
     );
     reg!(
         engine,
         "days_to_tu",
         ["system: Cr3bp", "days: float", "float"],
         "Days to TU.",
-        |s: &mut Cr3bpModel, d: Dynamic| Ok(s.days_to_tu(number(&d, "days")?))
+        |s: &mut Cr3bpModel, d: Dynamic| Ok(s.days_to_tu(finite(&d, "days")?))
     );
     reg!(
         engine,

@@ -6,8 +6,10 @@
 //! LVLH relative states q = (rho, rho')); printing converts to km, m/s, rad/s. Times are
 //! measured from the orbit's epoch (`orbit.state0`).
 
-use super::convert::{number, state, Matrix, Vector};
+use super::checks::fmt_num;
+use super::convert::{finite, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::finite::{finite_state, near_epoch, time, MAX_PERIODS};
 use super::options::{count, Options, POINTS};
 use super::periodic::Orbit;
 use super::session::Session;
@@ -26,6 +28,19 @@ pub struct Geometric {
     pub ge: Rc<GeometricElements>,
     /// Units of the system.
     pub model: Cr3bpModel,
+}
+
+impl Geometric {
+    /// A time argument in TU from the orbit's epoch: finite, within
+    /// [`MAX_PERIODS`] periods of it.
+    fn time(&self, value: &Dynamic, what: &str) -> RhaiResult<f64> {
+        time(value, what, 0.0, self.ge.period(), "TU")
+    }
+
+    /// [`Geometric::time`] for a number already read.
+    fn near_epoch(&self, t: f64, what: &str) -> RhaiResult<f64> {
+        near_epoch(t, what, 0.0, self.ge.period(), "TU")
+    }
 }
 
 /// The script type `ElementSet`: elements at one time, stored non-singular (so eps = 0 is
@@ -98,8 +113,8 @@ fn elements_value(g: &Geometric, w: Nonsingular) -> ElementSet {
 }
 
 fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<ElementSet> {
-    let q = state(x, "state")?;
-    let t = number(t, "t")?;
+    let q = finite_state(x, "state")?;
+    let t = g.time(t, "t")?;
     let w = g.ge.nonsingular(&q, t).script()?;
     // The geometric set is undefined at eps = 0: say so here, pointing to the non-singular one.
     w.to_elements().script()?;
@@ -107,14 +122,14 @@ fn geometric_elements_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<
 }
 
 fn nonsingular_at(g: &Geometric, x: &Dynamic, t: &Dynamic) -> RhaiResult<ElementSet> {
-    let q = state(x, "state")?;
-    let t = number(t, "t")?;
+    let q = finite_state(x, "state")?;
+    let t = g.time(t, "t")?;
     Ok(elements_value(g, g.ge.nonsingular(&q, t).script()?))
 }
 
 fn state_at(g: &Geometric, el: &Dynamic, t: &Dynamic) -> RhaiResult<Vector> {
     let w = elements_arg(el, "elements")?;
-    let t = number(t, "t")?;
+    let t = g.time(t, "t")?;
     Ok(Vector::from(&g.ge.state_from_nonsingular(&w, t).script()?))
 }
 
@@ -158,9 +173,19 @@ fn axis_name(a: Axis) -> &'static str {
 fn natural(g: &Geometric, opts: &Map) -> RhaiResult<Map> {
     let o = Options::new(opts, &["from", "t0", "t1", "revs", "points", "linear"])?;
     let w0 = elements_arg(o.require("from", "(elements at t0)")?, "option `from`")?;
-    let t0 = o.number_or("t0", 0.0)?;
+    let t0 = g.near_epoch(o.number_or("t0", 0.0)?, "option `t0`")?;
     let t1 = match (o.number_opt("t1")?, o.number_opt("revs")?) {
-        (Some(t1), None) => t1,
+        (Some(t1), None) if t1 == t0 => {
+            let t1 = fmt_num(t1);
+            return Err(runtime_error(format!("option `t1` = {t1} is t0: no motion to sample")));
+        }
+        (Some(t1), None) => g.near_epoch(t1, "option `t1`")?,
+        (None, Some(r)) if !(r > 0.0 && r <= MAX_PERIODS) => {
+            return Err(runtime_error(format!(
+                "option `revs` = {} must be positive and at most {MAX_PERIODS:.0e}",
+                fmt_num(r)
+            )))
+        }
         (None, Some(r)) => t0 + r * g.ge.period(),
         (None, None) => t0 + g.ge.period(),
         _ => return Err(runtime_error("give t1 or revs, not both")),
@@ -266,7 +291,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["g: Geometric", "t: float", "map"],
         "The normalised eigenvector at t, propagated by E&B Eq. 20: #{ re: Vec, im: Vec } (LVLH).",
         |g: &mut Geometric, t: Dynamic| {
-            let (re, im) = g.ge.eigenvector_at(number(&t, "t")?).script()?;
+            let (re, im) = g.ge.eigenvector_at(g.time(&t, "t")?).script()?;
             let mut m = Map::new();
             m.insert("re".into(), Dynamic::from(Vector::from(&re)));
             m.insert("im".into(), Dynamic::from(Vector::from(&im)));
@@ -279,7 +304,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["g: Geometric", "t: float", "Vec"],
         "The target's rotating-frame state at t (periodic).",
         |g: &mut Geometric, t: Dynamic| {
-            Ok(Vector::from(&g.ge.target_at(number(&t, "t")?).script()?))
+            Ok(Vector::from(&g.ge.target_at(g.time(&t, "t")?).script()?))
         }
     );
     reg!(
@@ -289,8 +314,12 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "The first-order quasi-periodic relative ellipse of size eps at t (h = 0, theta over \
         one turn, E&B Eq. 21/34): `points` LVLH positions (Vec of 3).",
         |g: &mut Geometric, eps: Dynamic, t: Dynamic, points: Dynamic| {
-            let eps = number(&eps, "eps")?;
-            let t = number(&t, "t")?;
+            let eps = finite(&eps, "eps")?;
+            if eps < 0.0 {
+                let eps = fmt_num(eps);
+                return Err(runtime_error(format!("eps = {eps} is a size: it must be >= 0")));
+            }
+            let t = g.time(&t, "t")?;
             let points = count(&points, "points", POINTS)?;
             let plane = g.ge.center_plane(t).script()?;
             Ok((0..points)

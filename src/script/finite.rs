@@ -7,12 +7,15 @@
 //! their getters, which are bindings too.
 //!
 //! The inputs are the bindings' own business, since what is in range depends on the
-//! function; the shared rules live here: finite components ([`finite_components`]) and
+//! function; the shared rules live here: finite components ([`finite_components`],
+//! [`finite_state`]) and
 //! times within [`MAX_PERIODS`] periods of the epoch ([`time`]).
 
-use super::convert::{finite, Matrix, Vector};
+use super::checks::fmt_num;
+use super::convert::{finite, state, Matrix, Vector};
 use super::errors::{runtime_error, RhaiResult};
 use super::modes::ModalConstants;
+use crate::astro::Vec6;
 use rhai::{Array, Dynamic, Map};
 use std::any::Any;
 
@@ -150,6 +153,13 @@ pub fn finite_components(xs: &[f64], what: &str) -> RhaiResult<()> {
     }
 }
 
+/// A 6-component state (a `Vec` or an array) with finite components.
+pub fn finite_state(value: &Dynamic, what: &str) -> RhaiResult<Vec6> {
+    let x = state(value, what)?;
+    finite_components(x.as_slice(), what)?;
+    Ok(x)
+}
+
 /// The longest span, in periods of the motion, that a time argument may lie from the epoch.
 /// Past it a float no longer resolves the phase (after 1e6 orbits the phase 2 pi t / T keeps
 /// about 1e-9 rad: a centimetre on a 10 000 km orbit; at 1e300 s no bit of it is left, and
@@ -160,12 +170,19 @@ pub const MAX_PERIODS: f64 = 1e6;
 /// A time argument `what` (finite, integers accepted) within [`MAX_PERIODS`] periods
 /// `period` of `epoch`, in the caller's time unit `unit` ("s", "TU").
 pub fn time(value: &Dynamic, what: &str, epoch: f64, period: f64, unit: &str) -> RhaiResult<f64> {
-    let t = finite(value, what)?;
+    near_epoch(finite(value, what)?, what, epoch, period, unit)
+}
+
+/// [`time`] for a number already read (an option's value).
+pub fn near_epoch(t: f64, what: &str, epoch: f64, period: f64, unit: &str) -> RhaiResult<f64> {
     let span = MAX_PERIODS * period;
-    if (t - epoch).abs() > span {
+    if !t.is_finite() || (t - epoch).abs() > span {
         return Err(runtime_error(format!(
-            "{what} = {t:.6e} {unit} is more than {MAX_PERIODS:.0e} periods ({span:.3e} {unit}) \
-             from the epoch {epoch} {unit}, where a double no longer resolves the phase"
+            "{what} = {} {unit} is more than {MAX_PERIODS:.0e} periods ({} {unit}) from the \
+             epoch {} {unit}, where a double no longer resolves the phase",
+            fmt_num(t),
+            fmt_num(span),
+            fmt_num(epoch)
         )));
     }
     Ok(t)
@@ -219,7 +236,7 @@ mod tests {
         let t = |x: f64| time(&Dynamic::from_float(x), "t", 10.0, 100.0, "s");
         assert_eq!(t(10.0 + 1e8).unwrap(), 10.0 + 1e8);
         assert!(message(t(10.0 + 1.01e8)).contains("more than 1e6 periods"));
-        assert!(message(t(-1e300)).contains("t = -1.000000e300 s"));
+        assert!(message(t(-1e300)).contains("t = -1e300 s"), "{}", message(t(-1e300)));
         assert!(message(t(f64::NAN)).contains("must be finite"));
         assert!(message(finite_components(&[0.0, f64::NAN], "x")).contains("x[1]"));
     }

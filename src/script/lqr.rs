@@ -1,8 +1,9 @@
 //! B&S Section III.C in scripts: `modes.lqr(c0, c_ref, #{...})`, LQR in c-space (Eq. 52-55),
 //! and the `LqrResult` type. The numerics are [`crate::astro::control::lqr`].
 
-use super::convert::{floats, number, vector, Matrix, Vector};
+use super::convert::{finite, floats, vector, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::finite::finite_components;
 use super::modes::{six, Modes};
 use super::options::{Options, POINTS};
 use super::session::Session;
@@ -59,12 +60,21 @@ fn vec_of<const N: usize>(x: &nalgebra::SVector<f64, N>) -> Dynamic {
     Dynamic::from(Vector::from(x))
 }
 
+/// Whether `value` is a number (then it must be finite).
+fn scalar(value: &Dynamic, what: &str) -> RhaiResult<Option<f64>> {
+    if value.is_float() || value.is_int() {
+        return finite(value, what).map(Some);
+    }
+    Ok(None)
+}
+
 fn mat6_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat6> {
-    if let Ok(x) = number(value, what) {
+    if let Some(x) = scalar(value, what)? {
         return Ok(Mat6::identity() * x);
     }
     if let Some(m) = value.clone().try_cast::<Matrix>() {
         if m.0.shape() == (6, 6) {
+            finite_components(m.0.as_slice(), what)?;
             return Ok(Mat6::from_fn(|i, j| m.0[(i, j)]));
         }
         return Err(runtime_error(format!("{what} must be 6x6")));
@@ -74,11 +84,12 @@ fn mat6_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat6> {
 }
 
 fn mat3_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat3> {
-    if let Ok(x) = number(value, what) {
+    if let Some(x) = scalar(value, what)? {
         return Ok(Mat3::identity() * x);
     }
     if let Some(m) = value.clone().try_cast::<Matrix>() {
         if m.0.shape() == (3, 3) {
+            finite_components(m.0.as_slice(), what)?;
             return Ok(Mat3::from_fn(|i, j| m.0[(i, j)]));
         }
         return Err(runtime_error(format!("{what} must be 3x3")));
@@ -87,6 +98,7 @@ fn mat3_weight(value: &Dynamic, what: &str) -> RhaiResult<Mat3> {
     if d.len() != 3 {
         return Err(runtime_error(format!("{what}: a diagonal needs 3 numbers")));
     }
+    finite_components(d.as_slice(), what)?;
     Ok(Mat3::from_diagonal(&Vec3::new(d[0], d[1], d[2])))
 }
 
@@ -117,7 +129,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
             let r = mat3_weight(o.require("r", "(control weight)")?, "r")?;
             let samples = o.count("samples", 401, POINTS)?;
             let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_ref")?);
-            let (from, to) = (o.number("from")?, o.number("to")?);
+            let from = m.time(o.require("from", "")?, "option `from`")?;
+            let to = m.time(o.require("to", "")?, "option `to`")?;
             let weights = LqrWeights { q, r, s };
             let sol = lqr(m.inner.as_ref(), &c0, &c1, from, to, &weights, samples).script()?;
             Ok(LqrResult { sol: Rc::new(sol), modes: m.clone(), c_ref: c1 })
@@ -158,7 +171,7 @@ fn register_result(engine: &mut Engine) {
         ["lqr: LqrResult", "t: float", "Mat"],
         "K(t) of the backward Riccati solution (Eq. 55).",
         |l: &mut LqrResult, t: Dynamic| Ok(Matrix::from(
-            &l.sol.gain_at(number(&t, "t")?).script()?
+            &l.sol.gain_at(l.modes.time(&t, "t")?).script()?
         ))
     );
     reg!(

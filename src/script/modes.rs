@@ -3,12 +3,15 @@
 //! (`chief.modes()`, `orbit.modes()`); everything here works for every kind of modes.
 
 use super::checks::fmt_num;
-use super::convert::{constant_index, floats, mode_number, number, vector, Matrix, Vector};
+use super::convert::{constant_index, finite, floats, mode_number, vector, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::finite::{finite_components, time, MAX_PERIODS};
+use super::kepler::KeplerChief;
 use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::modes::sweep::{sample_times, sweep};
 use crate::astro::modes::FundamentalSolutions;
+use crate::astro::periodic::PeriodicOrbit;
 use crate::astro::Vec6;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
@@ -28,6 +31,18 @@ pub struct Modes {
     /// Whether the modes are normalised (B&S Eq. 26): dimensionless columns, constants in
     /// the length unit.
     pub normalised: bool,
+    /// The motion the modes describe relative motion about, when recorded: plans made with
+    /// the modes are applied about it and nothing else.
+    pub origin: Option<Origin>,
+}
+
+/// What a set of modes belongs to: the chief whose relative motion they describe.
+#[derive(Debug, Clone)]
+pub enum Origin {
+    /// A Keplerian (or J2) chief, as the script built it (before any `epsilon` nearby chief).
+    Kepler(KeplerChief),
+    /// A CR3BP periodic orbit; its system is `orbit.model`.
+    Orbit(Rc<PeriodicOrbit>),
 }
 
 impl Modes {
@@ -38,7 +53,19 @@ impl Modes {
         (length_unit, time_unit): (&'static str, &'static str),
         normalised: bool,
     ) -> Self {
-        Modes { inner, label: label.into(), length_unit, time_unit, normalised }
+        Modes { inner, label: label.into(), length_unit, time_unit, normalised, origin: None }
+    }
+
+    /// The modes of `origin`.
+    pub fn with_origin(mut self, origin: Origin) -> Self {
+        self.origin = Some(origin);
+        self
+    }
+
+    /// A time argument: finite and within [`MAX_PERIODS`] periods of the epoch.
+    pub fn time(&self, value: &Dynamic, what: &str) -> RhaiResult<f64> {
+        let m = &self.inner;
+        time(value, what, m.epoch(), m.period(), self.time_unit)
     }
 
     /// Constants as the script type.
@@ -100,16 +127,21 @@ impl fmt::Display for ModalConstants {
     }
 }
 
-/// A 6-vector of constants or a state from a `ModalConstants`, `Vec` or array.
+/// A 6-vector of constants or a state from a `ModalConstants`, `Vec` or array, finite.
 pub fn six(value: &Dynamic, what: &str) -> RhaiResult<Vec6> {
-    if let Some(c) = value.clone().try_cast::<ModalConstants>() {
-        return Ok(c.c);
-    }
-    let v = vector(value, what)?;
-    if v.len() != 6 {
-        return Err(runtime_error(format!("{what} must have 6 components, got {}", v.len())));
-    }
-    Ok(Vec6::from_iterator(v.iter().copied()))
+    let x = match value.clone().try_cast::<ModalConstants>() {
+        Some(c) => c.c,
+        None => {
+            let v = vector(value, what)?;
+            if v.len() != 6 {
+                let n = v.len();
+                return Err(runtime_error(format!("{what} must have 6 components, got {n}")));
+            }
+            Vec6::from_iterator(v.iter().copied())
+        }
+    };
+    finite_components(x.as_slice(), what)?;
+    Ok(x)
 }
 
 /// A map of columns t, x, y, z, xdot, ydot, zdot from sampled states.
@@ -125,9 +157,17 @@ fn columns(times: &[f64], states: &[Vec6]) -> Map {
 /// Option keys of the sampled trajectories.
 const SPAN_KEYS: [&str; 2] = ["orbits", "points"];
 
-/// `orbits` (1) and `points` (400) of a sampled trajectory.
+/// `orbits` (1; positive, at most [`MAX_PERIODS`]) and `points` (400) of a sampled
+/// trajectory.
 fn span(o: &Options) -> RhaiResult<(f64, usize)> {
-    Ok((o.number_or("orbits", 1.0)?, o.count("points", 400, POINTS)?))
+    let orbits = o.number_or("orbits", 1.0)?;
+    if !(orbits > 0.0 && orbits <= MAX_PERIODS) {
+        return Err(runtime_error(format!(
+            "option `orbits` = {} must be positive and at most {MAX_PERIODS:.0e}",
+            fmt_num(orbits)
+        )));
+    }
+    Ok((orbits, o.count("points", 400, POINTS)?))
 }
 
 /// x(t) = Psi(t) c on `points` samples over `orbits` periods, as columns.
@@ -160,7 +200,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "psi",
         ["modes: Modes", "t: float", "Mat"],
         "Psi(t): the 6x6 matrix whose column k-1 is mode k at time t.",
-        |m: &mut Modes, t: Dynamic| Ok(Matrix::from(&m.inner.psi(number(&t, "t")?).script()?))
+        |m: &mut Modes, t: Dynamic| Ok(Matrix::from(&m.inner.psi(m.time(&t, "t")?).script()?))
     );
     reg!(
         engine,
@@ -179,7 +219,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Modal constants of the relative state x at time t: Psi(t) c = x.",
         |m: &mut Modes, x: Dynamic, t: Dynamic| {
             let x = six(&x, "x")?;
-            m.inner.constants(&x, number(&t, "t")?).script().map(|c| m.wrap(c))
+            m.inner.constants(&x, m.time(&t, "t")?).script().map(|c| m.wrap(c))
         }
     );
     reg!(
@@ -189,7 +229,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "The relative state x(t) = Psi(t) c.",
         |m: &mut Modes, c: Dynamic, t: Dynamic| {
             let c = six(&c, "c")?;
-            Ok(Vector::from(&m.inner.state(&c, number(&t, "t")?).script()?))
+            Ok(Vector::from(&m.inner.state(&c, m.time(&t, "t")?).script()?))
         }
     );
     reg!(
@@ -199,7 +239,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Mode k (1..6, numbered as in the papers) at time t.",
         |m: &mut Modes, k: INT, t: Dynamic| {
             let k = mode_number(k as f64, "k")?;
-            let p = m.inner.psi(number(&t, "t")?).script()?;
+            let p = m.inner.psi(m.time(&t, "t")?).script()?;
             Ok(Vector::from(&p.column(k - 1).into_owned()))
         }
     );
@@ -234,6 +274,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
             let index = index.ok_or_else(|| runtime_error("missing option `index` (0 is c1)"))?;
             let values = o.require("values", "(e.g. values: linspace(-10, 10, 9))")?;
             let values: Vec<f64> = vector(values, "option `values`")?.iter().copied().collect();
+            finite_components(&values, "option `values`")?;
             let rescale = o.bool_or("rescale", false)?;
             let fs = m.inner.as_ref();
             let sw = sweep(fs, &c, index, &values, rescale, orbits, points).script()?;
@@ -310,7 +351,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
 
     op!(engine, get, |c: &mut ModalConstants, i: INT| Ok(c.c[constant_index(i)?]));
     op!(engine, set, |c: &mut ModalConstants, i: INT, x: f64| {
-        c.c[constant_index(i)?] = x;
+        c.c[constant_index(i)?] = finite(&Dynamic::from_float(x), &format!("c[{i}]"))?;
         Ok(())
     });
     op!(engine, set, |c: &mut ModalConstants, i: INT, x: INT| {

@@ -1,7 +1,7 @@
 //! The options vocabulary: named options of a `#{ ... }` map, with unknown keys refused (a
 //! typo should not be silently ignored), and one meaning for each recurring kind of option:
 //!
-//! - a number: finite, integers accepted;
+//! - a number: finite, integers accepted; a list of numbers: finite components;
 //! - a count (`points`, `samples`, `max_iter`, ...): a whole number, `400` or `400.0`, inside
 //!   a stated range ([`Options::count`], [`count`]); [`POINTS`] is the range of every sample
 //!   count;
@@ -12,8 +12,10 @@
 //! (`ShootingProblem::new`, `JacobianMethod::default`, `integrate::Options::default`), so
 //! they are stated once.
 
+use super::checks::fmt_num;
 use super::convert::{finite, vector};
 use super::errors::{runtime_error, RhaiResult};
+use super::finite::finite_components;
 use rhai::{Dynamic, Map};
 use std::ops::RangeInclusive;
 
@@ -28,6 +30,7 @@ pub fn count(value: &Dynamic, what: &str, range: RangeInclusive<usize>) -> RhaiR
     let x = finite(value, what)?;
     let (lo, hi) = (*range.start(), *range.end());
     if x.fract() != 0.0 || x < lo as f64 || x > hi as f64 {
+        let x = fmt_num(x);
         return Err(runtime_error(format!("{what} = {x} must be a whole number in {lo}..={hi}")));
     }
     Ok(x as usize)
@@ -170,11 +173,16 @@ impl<'a> Options<'a> {
         }
     }
 
-    /// An optional list of numbers (a `Vec` or an array).
+    /// An optional list of finite numbers (a `Vec` or an array).
     pub fn numbers_opt(&self, key: &str) -> RhaiResult<Option<Vec<f64>>> {
         self.map
             .get(key)
-            .map(|v| Ok(vector(v, &self.what(key))?.iter().copied().collect()))
+            .map(|v| {
+                let what = self.what(key);
+                let xs: Vec<f64> = vector(v, &what)?.iter().copied().collect();
+                finite_components(&xs, &what)?;
+                Ok(xs)
+            })
             .transpose()
     }
 }

@@ -5,9 +5,10 @@
 //! Families are built once per system and kept for the session (a few hundred members in
 //! well under a second); a progress bar shows on a terminal when a build takes over 1 s.
 
-use super::convert::{number, state, Matrix, Vector};
+use super::convert::{Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
-use super::modes::Modes;
+use super::finite::{finite_state, time};
+use super::modes::{Modes, Origin};
 use super::options::{count, Options, POINTS};
 use super::session::Session;
 use crate::astro::constants::DAY;
@@ -189,20 +190,26 @@ fn describe_orbit(o: &PeriodicOrbit) -> String {
     )
 }
 
-fn modes_of(o: &PeriodicOrbit, opts: &Map) -> RhaiResult<Modes> {
+fn modes_of(orbit: &Orbit, opts: &Map) -> RhaiResult<Modes> {
+    let o = orbit.0.as_ref();
     let op = Options::new(opts, &["v1_sign", "normalized"])?;
     let sign = op.number_or("v1_sign", 1.0)?;
     let fo = FloquetOptions { v1_sign: sign, ..FloquetOptions::default() };
     let fm = FloquetModes::new(o, &fo).script()?;
     let base =
         format!("Floquet modes of the {} orbit, T = {:.6} d", orbit_name(o), o.period_days());
-    if op.bool_or("normalized", false)? {
+    let modes = if op.bool_or("normalized", false)? {
         let n = Normalized::new(fm).script()?;
-        Ok(Modes::new(Rc::new(n), format!("{base}, normalised"), ("LU", "TU"), true))
+        Modes::new(Rc::new(n), format!("{base}, normalised"), ("LU", "TU"), true)
     } else {
-        Ok(Modes::new(Rc::new(fm), base, ("LU", "TU"), false))
-    }
+        Modes::new(Rc::new(fm), base, ("LU", "TU"), false)
+    };
+    Ok(modes.with_origin(Origin::Orbit(orbit.0.clone())))
 }
+
+/// The primaries' period in TU: the time scale of a CR3BP system ([`time`]'s period for
+/// times that belong to no orbit).
+pub const SYNODIC_PERIOD_TU: f64 = std::f64::consts::TAU;
 
 fn complex_map(re: f64, im: f64) -> Dynamic {
     let mut m = Map::new();
@@ -266,8 +273,8 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         "Correct a guess on the xz-plane (y = xdot = zdot = 0) with its period in TU held \
         fixed; the guess's crossing stays the epoch.",
         |s: &mut Cr3bpModel, x: Dynamic, t: Dynamic| {
-            let x0 = state(&x, "state")?;
-            let t = number(&t, "period_tu")?;
+            let x0 = finite_state(&x, "state")?;
+            let t = time(&t, "period_tu", 0.0, SYNODIC_PERIOD_TU, "TU")?;
             PeriodicOrbit::correct_guess(*s, &x0, t, &CorrectorOptions::default())
                 .script()
                 .map(|o| Orbit(Rc::new(o)))
@@ -354,7 +361,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["orbit: Orbit", "Modes"],
         "Floquet modes (B&S Eq. 35-46): trivial, drift, center..., stable, unstable; v1 = \
         +f(x0)/|f(x0)|.",
-        |o: &mut Orbit| { modes_of(&o.0, &Map::new()) }
+        |o: &mut Orbit| { modes_of(o, &Map::new()) }
     );
     reg!(
         engine,
@@ -362,7 +369,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ["orbit: Orbit", "options: map", "Modes"],
         "Floquet modes with options: #{ v1_sign: -1 } (B&S Table 2's sign of v1), #{ \
         normalized: true } (Eq. 26).",
-        |o: &mut Orbit, opts: Map| { modes_of(&o.0, &opts) }
+        |o: &mut Orbit, opts: Map| { modes_of(o, &opts) }
     );
     reg!(
         engine,

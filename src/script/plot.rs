@@ -4,6 +4,7 @@
 
 use super::convert::{finite, number, vector};
 use super::errors::{runtime_error, RhaiResult};
+use super::finite::finite_components;
 use super::options::Options;
 use super::session::Session;
 use crate::plot::{
@@ -375,5 +376,7 @@ fn vlines(v: &Dynamic, what: &str) -> RhaiResult<Vec<VLine>> {
             })
             .collect();
     }
-    Ok(vector(v, what)?.iter().map(|&x| VLine::new(x)).collect())
+    let xs = vector(v, what)?;
+    finite_components(xs.as_slice(), what)?;
+    Ok(xs.iter().map(|&x| VLine::new(x)).collect())
 }

@@ -2,9 +2,10 @@
 //! `Transfer` type it returns. Nondimensional (LU, TU) as the rest of the CR3BP surface;
 //! printing converts to m/s.
 
-use super::convert::{floats, number, Vector};
+use super::convert::{finite, floats, Vector};
 use super::elements::{elements_arg, Geometric};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::finite::near_epoch;
 use super::options::{count, Options, POINTS};
 use super::session::Session;
 use crate::astro::control::shooting::{self, JacobianMethod, Quantity, ShootingProblem};
@@ -39,8 +40,10 @@ const SHOOT_KEYS: [&str; 11] = [
 
 fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<Transfer> {
     let o = Options::new(opts, &SHOOT_KEYS)?;
-    let t0 = o.number_or("t0", 0.0)?;
+    let period = g.ge.period();
+    let t0 = near_epoch(o.number_or("t0", 0.0)?, "option `t0`", 0.0, period, "TU")?;
     let tof = o.number("tof")?;
+    near_epoch(t0 + tof, "arrival t0 + tof", 0.0, period, "TU")?;
     let from = match o.get("from") {
         Some(v) => elements_arg(v, "option `from`")?,
         None => Nonsingular::default(),
@@ -72,7 +75,12 @@ fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<Transfer> {
             })?;
             m.iter()
                 .map(|(k, v)| {
-                    Ok((Quantity::parse(k).script()?, number(v, &format!("constraint {k}"))?))
+                    let (q, x) =
+                        (Quantity::parse(k).script()?, finite(v, &format!("constraint {k}"))?);
+                    if q == Quantity::Eps && x < 0.0 {
+                        return Err(runtime_error(format!("constraint eps = {x} is a size: >= 0")));
+                    }
+                    Ok((q, x))
                 })
                 .collect::<RhaiResult<_>>()?
         }
@@ -87,6 +95,9 @@ fn shoot(g: &Geometric, opts: &Map) -> RhaiResult<Transfer> {
         p.integration = IntegrationOptions { rtol, atol: rtol, ..p.integration };
     }
     let fd_step = o.number_opt("fd_step")?;
+    if let Some(h) = fd_step.filter(|h| !(*h > 0.0 && *h < 1.0)) {
+        return Err(runtime_error(format!("option `fd_step` = {h} is a relative step in (0, 1)")));
+    }
     p.jacobian = match (o.string_opt("jacobian")?.as_deref(), p.jacobian) {
         (
             None | Some("fd" | "finite-difference"),

@@ -1,0 +1,112 @@
+//! No silent NaN (issue 14, item 3): the bad-input campaign's NaN, infinity and out-of-range
+//! reproducers give errors naming the function and the argument, and every number a function
+//! returns is finite.
+
+use relmo::script::{Relmo, Settings};
+use rhai::Scope;
+
+/// The campaign's prelude: the B&S Table 1 chief, its modes and the deputy's constants.
+const P: &str = "let NAN = 0.0/0.0; let INF = 1.0/0.0;
+let ch = kepler(#{ a: 8600.0, e: 0.2, i: deg(25), argp: deg(270.001), f: deg(90) });
+let m = ch.modes();
+let x0 = ch.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) });
+let c0 = m.constants(x0);
+let em = cr3bp(\"earth-moon\");
+let halo = em.halo(#{ l: 2, branch: \"north\", period: days(9.504) });
+let g = halo.geometric();
+";
+
+thread_local! {
+    /// One engine per test thread with the prelude evaluated once (the halo's family takes
+    /// a few tenths of a second to build).
+    static ENGINE: (Relmo, Scope<'static>) = {
+        let relmo = Relmo::new(Settings::default());
+        let mut scope = Scope::new();
+        let _ = relmo.eval("<prelude>", &mut scope, P).expect("the prelude runs");
+        (relmo, scope)
+    };
+}
+
+/// `code` evaluated after the prelude: its value shown, or the error message.
+fn eval(code: &str) -> Result<String, String> {
+    ENGINE.with(|(relmo, scope)| {
+        let mut scope = scope.clone();
+        relmo.eval("<test>", &mut scope, code).map(|v| relmo.show(&v)).map_err(|e| e.message)
+    })
+}
+
+/// The error message of `code` (panics if it succeeds).
+fn error(code: &str) -> String {
+    eval(code).map(|v| panic!("`{code}` returned {v} instead of an error")).unwrap_or_else(|e| e)
+}
+
+/// The value of `code`, shown (panics on an error).
+fn value(code: &str) -> String {
+    eval(code).unwrap_or_else(|e| panic!("`{code}` failed: {e}"))
+}
+
+fn assert_error(code: &str, words: &[&str]) {
+    let e = error(code);
+    for w in words {
+        assert!(e.contains(w), "`{code}`: {e:?} should contain {w:?}");
+    }
+}
+
+#[test]
+fn a_non_finite_result_is_an_error_naming_the_function_and_the_place() {
+    assert_error("vec([1e308, 1e308]).norm()", &["norm: the result is not finite: result = inf"]);
+    assert_error("c0 * 1e308", &["`*`: the result is not finite: result[0] = inf"]);
+    assert_error("days(1e305)", &["days: the result is not finite"]);
+    // The same functions return ordinary values when they can.
+    assert_eq!(value("vec([3e100, 4e100]).norm() / 1e100"), "5.0");
+}
+
+#[test]
+fn non_finite_arguments_are_refused_with_their_name() {
+    assert_error("m.constants([NAN, 0, 0, 0, 0, 0])", &["constants: x[0] must be finite, got NaN"]);
+    assert_error("m.constants([0, 0, INF, 0, 0, 0])", &["x[2] must be finite, got inf"]);
+    assert_error("m.state(c0, NAN)", &["state: t must be finite, got NaN"]);
+    assert_error("deg(NAN)", &["deg: degrees must be finite"]);
+    assert_error("let c = c0; c[3] = NAN; c", &["c[3] must be finite, got NaN"]);
+    assert_error(
+        "m.sweep([1, 1, 1, 1, 1, 1], #{ index: 0, values: [NAN], points: 3 })",
+        &["sweep: option `values`[0] must be finite, got NaN"],
+    );
+    assert_error(
+        "em.propagate([1.1, NAN, 0, 0, 0, 0], 1.0)",
+        &["propagate: state[1] must be finite"],
+    );
+    assert_error("em.jacobi([NAN, 0, 0, 0, 0, 0])", &["jacobi: state[0] must be finite"]);
+    assert_error("g.ellipse(NAN, 0.0, 10)", &["ellipse: eps must be finite, got NaN"]);
+    assert_error(
+        "m.lqr(c0, c0, #{ from: 0.0, to: 100.0, r: NAN })",
+        &["lqr: r must be finite, got NaN"],
+    );
+}
+
+#[test]
+fn times_beyond_a_million_periods_are_refused_before_any_work() {
+    // psi(1e308) returned inf entries, constants(x, 1e305) never returned, propagate(.., 1e308)
+    // reported a step-size underflow at t = 0.
+    let far = ["is more than 1e6 periods", "from the epoch 0 s"];
+    assert_error("m.psi(1e308)", &[&["psi: t = 1e308 s"], &far[..]].concat());
+    assert_error("m.state(c0, 1e300)", &far);
+    assert_error("m.constants([0.1, 0, 0, 0, 0, 0], 1e305)", &far);
+    assert_error("m.constants([0.1, 0, 0, 0, 0, 0], -1e305)", &far);
+    assert_error("m.trajectory(c0, #{ orbits: 1e300, points: 3 })", &["`orbits` = 1e300"]);
+    assert_error("em.propagate([1.1, 0, 0, 0, 0, 0], 1e308)", &["propagate: t = 1e308 TU"]);
+    assert_error("em.correct(halo.state0, 1e308)", &["correct: period_tu = 1e308 TU"]);
+    assert_error("g.target(1e300)", &["target: t = 1e300 TU"]);
+    // Inside the span the functions answer: a thousand orbits of the chief.
+    assert_eq!(value("m.psi(1000.0 * ch.period).to_array().len()"), "6");
+}
+
+#[test]
+fn geometry_out_of_range_is_refused() {
+    assert_error("g.ellipse(-1.0, 0.0, 3)", &["ellipse: eps = -1 is a size"]);
+    let from = "#{ from: #{ eps: 1e-4 }";
+    assert_error(&format!("g.natural({from}, revs: -1 }})"), &["natural: option `revs` = -1"]);
+    assert_error(&format!("g.natural({from}, revs: 0 }})"), &["must be positive"]);
+    assert_error(&format!("g.natural({from}, t1: 0.0 }})"), &["is t0: no motion"]);
+    assert_error("em.jacobi([1.0 - em.mu, 0, 0, 0, 0, 0])", &["jacobi: state", "at a primary"]);
+}
