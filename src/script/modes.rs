@@ -6,9 +6,9 @@ use super::checks::fmt_num;
 use super::convert::{constant_index, finite, floats, mode_number, vector, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::finite::{finite_components, time, MAX_PERIODS};
-use super::kepler::KeplerChief;
 use super::options::{Options, POINTS};
 use super::session::Session;
+use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::modes::sweep::{sample_times, sweep};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::periodic::PeriodicOrbit;
@@ -389,23 +389,30 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Readable text.",
         |c: &mut ModalConstants| Ok(c.to_string())
     );
-    let scaled = |a: &ModalConstants, s: f64| ModalConstants { c: a.c * s, ..a.clone() };
+    // A non-finite factor is refused, not absorbed (c / inf would be zeros).
+    let scaled = |a: &ModalConstants, s: f64| -> RhaiResult<ModalConstants> {
+        let s = finite(&Dynamic::from_float(s), "ModalConstants * x: the factor")?;
+        Ok(ModalConstants { c: a.c * s, ..a.clone() })
+    };
     op!(engine, "+", |a: &mut ModalConstants, b: Dynamic| {
         Ok(ModalConstants { c: a.c + six(&b, "ModalConstants + x")?, ..a.clone() })
     });
     op!(engine, "-", |a: &mut ModalConstants, b: Dynamic| {
         Ok(ModalConstants { c: a.c - six(&b, "ModalConstants - x")?, ..a.clone() })
     });
-    op!(engine, "*", |a: &mut ModalConstants, s: f64| Ok(scaled(a, s)));
-    op!(engine, "*", |a: &mut ModalConstants, s: INT| Ok(scaled(a, s as f64)));
-    op!(engine, "*", |s: f64, a: ModalConstants| Ok(scaled(&a, s)));
-    op!(engine, "*", |s: INT, a: ModalConstants| Ok(scaled(&a, s as f64)));
-    op!(engine, "/", |a: &mut ModalConstants, s: f64| Ok(ModalConstants {
-        c: a.c / s,
-        ..a.clone()
-    }));
-    op!(engine, "/", |a: &mut ModalConstants, s: INT| {
-        Ok(ModalConstants { c: a.c / s as f64, ..a.clone() })
-    });
+    op!(engine, "*", |a: &mut ModalConstants, s: f64| scaled(a, s));
+    op!(engine, "*", |a: &mut ModalConstants, s: INT| scaled(a, s as f64));
+    op!(engine, "*", |s: f64, a: ModalConstants| scaled(&a, s));
+    op!(engine, "*", |s: INT, a: ModalConstants| scaled(&a, s as f64));
+    let divided = |a: &ModalConstants, s: f64| -> RhaiResult<ModalConstants> {
+        if !(s.is_finite() && s != 0.0) {
+            let why =
+                format!("ModalConstants / x: the divisor must be finite and nonzero, got {s}");
+            return Err(runtime_error(why));
+        }
+        Ok(ModalConstants { c: a.c / s, ..a.clone() })
+    };
+    op!(engine, "/", |a: &mut ModalConstants, s: f64| divided(a, s));
+    op!(engine, "/", |a: &mut ModalConstants, s: INT| divided(a, s as f64));
     op!(engine, "-", |a: &mut ModalConstants| Ok(ModalConstants { c: -a.c, ..a.clone() }));
 }
