@@ -174,30 +174,56 @@ fn the_operation_budget_and_the_time_limit_stop_a_run() {
     assert!(stderr(&out).contains("spin.rhai:2:"), "{}", stderr(&out));
 }
 
+/// One native call that runs for minutes: 1,000 orbits of a J2 chief and deputy in the
+/// nonlinear truth, a million samples.
+const LONG_NATIVE_CALL: &str =
+    "let ch = kepler(#{ a: 7000.0, e: 0.01, i: deg(50), f: 0.3, j2: true });\n\
+    ch.osculating(ch.deputy(#{ di: 1e-4 }), #{ orbits: 1000, points: 1000000, model: \"truth\" })";
+
+#[test]
+fn native_work_stops_at_the_time_limit_and_the_operation_budget() {
+    let dir = scratch("native-budget");
+    let start = Instant::now();
+    let (rc, err) = eval_in(&dir, &["--timeout", "0.3"], LONG_NATIVE_CALL);
+    let took = start.elapsed();
+    assert_eq!(rc, Some(1), "{err}");
+    assert!(err.contains("time limit reached (0.3 s)"), "{err}");
+    assert!(took < Duration::from_secs(2), "stopped after {took:?}");
+    // Integrator steps count against --max-ops with the script's own operations.
+    let (rc, err) = eval_in(&dir, &["--max-ops", "20000"], LONG_NATIVE_CALL);
+    assert_eq!(rc, Some(1), "{err}");
+    assert!(err.contains("operation limit reached (20000 operations)"), "{err}");
+}
+
 #[test]
 fn ctrl_c_interrupts_the_repl_evaluation_and_the_session_goes_on() {
-    let dir = scratch("ctrlc");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_relmo"))
-        .current_dir(&*dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    stdin.write_all(b"let keep = 41;\nlet i = 0; loop { i += 1; }\n").unwrap();
-    stdin.flush().unwrap();
-    std::thread::sleep(Duration::from_millis(500));
-    let sent = Instant::now();
-    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(status.success());
-    stdin.write_all(b"keep + 1\n").unwrap();
-    drop(stdin);
-    let out = child.wait_with_output().unwrap();
-    let took = sent.elapsed();
-    assert!(stderr(&out).contains("interrupted"), "{}", stderr(&out));
-    assert_eq!(stdout(&out).trim(), "42");
-    assert!(took < Duration::from_secs(2), "{took:?}");
+    // A script loop, and native work (the integrator polls the same flag).
+    let native = LONG_NATIVE_CALL.replace("let ch", "let keep = 41;\nlet ch") + ";\n";
+    for input in ["let keep = 41;\nlet i = 0; loop { i += 1; }\n", native.as_str()] {
+        let dir = scratch("ctrlc");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_relmo"))
+            .current_dir(&*dir)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdin = child.stdin.take().unwrap();
+        stdin.write_all(input.as_bytes()).unwrap();
+        stdin.flush().unwrap();
+        std::thread::sleep(Duration::from_millis(500));
+        let sent = Instant::now();
+        let pid = child.id().to_string();
+        let status = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+        assert!(status.success());
+        stdin.write_all(b"keep + 1\n").unwrap();
+        drop(stdin);
+        let out = child.wait_with_output().unwrap();
+        let took = sent.elapsed();
+        assert!(stderr(&out).contains("interrupted"), "{input}: {}", stderr(&out));
+        assert_eq!(stdout(&out).trim().lines().last(), Some("42"), "{input}");
+        assert!(took < Duration::from_secs(2), "{input}: {took:?}");
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

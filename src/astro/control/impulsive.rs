@@ -313,6 +313,7 @@ fn solve_all(
     ws.dedup();
     let mut rounds = 0;
     while rounds < 40 && ws.len() < n / 2 {
+        crate::astro::interrupt::check()?;
         rounds += 1;
         let sub: Vec<Mat63> = ws.iter().map(|&j| bs[j]).collect();
         let sol = match solve_socp(&sub, &sc, max_dv) {

@@ -137,6 +137,7 @@ pub fn two_burn_scan<F: FundamentalSolutions + ?Sized>(
     let dc = c_target - c0;
     let mut out = Vec::with_capacity(ts.len() * (ts.len() - 1) / 2);
     for i in 0..ts.len() {
+        crate::astro::interrupt::charge(ts.len() as u64)?;
         for j in i + 1..ts.len() {
             let m = system(&bs[i], &bs[j]);
             let cond = condition(&m);

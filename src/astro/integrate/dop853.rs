@@ -236,6 +236,8 @@ where
     let mut nonfinite_retries = 0usize;
 
     loop {
+        // Ctrl-C and the run's time/operation budget stop a long integration (one poll a step).
+        crate::astro::interrupt::check()?;
         if n_steps >= opts.max_steps {
             return Err(Error::Integration {
                 t,

@@ -67,6 +67,7 @@ pub fn pseudo_arclength(
     }
     let mut ds = opts.ds;
     while out.len() < opts.max_members {
+        crate::astro::interrupt::check()?;
         let point = prev.u + tangent * ds;
         let constraint = Constraint::Hyperplane { point, normal: tangent };
         match correct(model, point, prev.planar, &constraint, &opts.corrector) {
@@ -88,6 +89,8 @@ pub fn pseudo_arclength(
                 out.push(next);
                 progress(out.len());
             }
+            // Stopped work is not a failed correction: no smaller step is tried.
+            Err(e @ Error::Stopped(_)) => return Err(e),
             Err(e) => {
                 ds *= 0.5;
                 if ds < opts.ds_min {

@@ -249,6 +249,7 @@ pub fn correct(
     }
     let mut residual = f64::INFINITY;
     for it in 0..=opts.max_iterations {
+        crate::astro::interrupt::check()?;
         let (g, j, half) = crossing(model, &u, planar, &opts.integration)?;
         let (c, dc) = constraint_row(model, constraint, &u);
         let f = SVector::<f64, 4>::new(g[0], g[1], g[2], c);

@@ -312,6 +312,7 @@ pub fn shoot(
     };
     let mut iterations = 0;
     loop {
+        crate::astro::interrupt::check().map_err(|stop| fail(stop.into(), &history))?;
         let (f, jac) = match problem.jacobian {
             JacobianMethod::Stm => {
                 let (q0, dq0) = setup.departure(&v);

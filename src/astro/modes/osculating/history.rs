@@ -167,6 +167,7 @@ pub fn history<G: GravityModel + Dynamics>(
         };
         let last = s + 1 == bounds.len();
         while next < n && (times[next] < tb || last) {
+            crate::astro::interrupt::check()?;
             let (c, xs) = run.at(modes.as_ref(), times[next])?;
             constants.push(c);
             states.push(xs);
