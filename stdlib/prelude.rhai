@@ -1,8 +1,15 @@
 // relmo prelude: every function here is available in every script and REPL session
 // without `import`. Keep it small; put larger helpers in their own stdlib module.
 
-/// Clamp x into [lo, hi].
+/// Clamp the number x into [lo, hi] (finite numbers, lo <= hi).
 fn clamp(x, lo, hi) {
+    // to_float refuses what is not a number; a NaN would compare false and pass through.
+    let x = x.to_float();
+    let lo = lo.to_float();
+    let hi = hi.to_float();
+    if !is_finite(x) || !is_finite(lo) || !is_finite(hi) || lo > hi {
+        throw `clamp: needs finite numbers with lo <= hi, got x = ${x}, lo = ${lo}, hi = ${hi}`;
+    }
     if x < lo { lo } else if x > hi { hi } else { x }
 }
 

@@ -110,3 +110,21 @@ fn geometry_out_of_range_is_refused() {
     assert_error(&format!("g.natural({from}, t1: 0.0 }})"), &["is t0: no motion"]);
     assert_error("em.jacobi([1.0 - em.mu, 0, 0, 0, 0, 0])", &["jacobi: state", "at a primary"]);
 }
+
+#[test]
+fn inverses_are_judged_by_conditioning_not_by_scale() {
+    // Scaled identities invert exactly whatever their scale; the product is the identity.
+    for s in ["1e155", "1e-170", "3.0"] {
+        let v = value(&format!(
+            "let a = identity(4) * {s}; let b = inverse(a) * a; b[0][0] + b[3][3] - 2.0"
+        ));
+        assert_eq!(v.trim().parse::<f64>().unwrap(), 0.0, "scale {s}");
+    }
+    assert_error("inverse(mat([[1, 2], [2, 4]]))", &["singular matrix", "condition number"]);
+    assert_error("inverse(identity(0))", &["non-empty square"]);
+    // A NaN cannot enter a matrix to begin with.
+    assert_error("let a = identity(3); a[1][1] = NAN; a", &["must be finite", "NaN"]);
+    for code in ["identity(2) / INF", "identity(2) / 0", "vec([1, 2]) / 0.0", "vec([1, 2]) / INF"] {
+        assert_error(code, &["divisor must be finite and nonzero"]);
+    }
+}

@@ -47,7 +47,7 @@ fn mat_arithmetic_inverse_and_indexing() {
     assert_eq!(eval("identity(3).det()"), "1.0");
     assert_eq!(eval("(mat([[1, 2], [3, 4]]).det() + 2).abs() < 1e-14"), "true");
     assert_eq!(eval("(2 * identity(2) + identity(2)).to_array()"), "[[3.0, 0.0], [0.0, 3.0]]");
-    assert!(eval("mat([[1, 2], [2, 4]]).inverse()").contains("matrix is singular"));
+    assert!(eval("mat([[1, 2], [2, 4]]).inverse()").contains("singular matrix"));
     assert!(eval("mat([[1, 2], [3, 4]]) * vec([1, 2, 3])").contains("does not conform"));
     assert_eq!(eval("mat([[1, 2], [3, 4]])"), "Mat 2x2\n[ 1  2 ]\n[ 3  4 ]");
 }
@@ -58,6 +58,6 @@ fn units_and_prelude() {
     assert_eq!(eval("to_mps(mps(2.7))"), "2.7");
     assert_eq!(eval("days(2) / hours(1)"), "48.0");
     assert_eq!(eval("linspace(0, 1, 5)"), "[0.0, 0.25, 0.5, 0.75, 1.0]");
-    assert_eq!(eval("clamp(5, 0, 3)"), "3");
+    assert_eq!(eval("clamp(5, 0, 3)"), "3.0");
     assert!(eval("deg(\"x\")").contains("deg: degrees must be a number, got string"));
 }

@@ -568,7 +568,8 @@ mod tests {
         assert_eq!(super::readable_numbers(&huge), "Psi(t = 1e300) has condition number inf");
         let tiny = format!("mu = {} and -{}", 1e-300, 2.5e-30);
         assert_eq!(super::readable_numbers(&tiny), "mu = 1e-300 and -2.5e-30");
-        let kept = "t = 3.25, n = 1000000, file \"123456789012345678901.svg\", x1e5 12345678901234567";
+        let kept =
+            "t = 3.25, n = 1000000, file \"123456789012345678901.svg\", x1e5 12345678901234567";
         assert_eq!(super::readable_numbers(kept), kept);
     }
 

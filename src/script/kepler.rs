@@ -2,7 +2,7 @@
 //! exact deputies from element differences, and the LVLH linear STM.
 
 use super::checks::fmt_num;
-use super::convert::{number, Matrix, Vector};
+use super::convert::{finite, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
 use super::options::Options;
@@ -222,7 +222,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         ["chief: Kepler", "t: float", "Vec"],
         "Inertial chief state t seconds after the epoch (Kepler's equation, or DOP853 with J2).",
         |c: &mut KeplerChief, t: Dynamic| {
-            c.state_at(number(&t, "t")?).script().map(Vector::from)
+            c.state_at(finite(&t, "t")?).script().map(Vector::from)
         }
     );
     reg!(
@@ -244,7 +244,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         (two-body or J2).",
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
-            let t = number(&t, "t")?;
+            let t = finite(&t, "t")?;
             oe_diff::truth(c, &d, t)
                 .and_then(|truth| truth.relative_at(t))
                 .script()
@@ -258,7 +258,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "The LVLH linear state transition matrix Phi(t, t0) of relative motion about this chief \
         (with J2 if the chief has it).",
         |c: &mut KeplerChief, t0: Dynamic, t: Dynamic| {
-            let (t0, t) = (number(&t0, "t0")?, number(&t, "t")?);
+            let (t0, t) = (finite(&t0, "t0")?, finite(&t, "t")?);
             let chief0 = c.state_at(t0).script()?;
             let stm =
                 propagate_lvlh_stm(&c.gravity, t0, &chief0, t, &IntegrationOptions::default())

@@ -2,8 +2,9 @@
 //! `modes.two_burn_scan(...)` and the `ManeuverPlan` type (B&S Section III.B); the LQR of
 //! Section III.C is [`super::lqr`]. The numerics are [`crate::astro::control`].
 
-use super::convert::{floats, number, vector, Vector};
+use super::convert::{finite, floats, vector, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
+use super::finite::finite_components;
 use super::modes::{six, Modes};
 use super::options::{Options, POINTS};
 use super::session::Session;
@@ -112,7 +113,9 @@ fn times_arg(value: &Dynamic) -> RhaiResult<Vec<f64>> {
     if let Some(map) = value.clone().try_cast::<Map>() {
         return candidates(&Options::within(&map, "times", &["from", "to", "points"])?);
     }
-    Ok(vector(value, "times")?.iter().copied().collect())
+    let times: Vec<f64> = vector(value, "times")?.iter().copied().collect();
+    finite_components(&times, "times")?;
+    Ok(times)
 }
 
 fn burns_array(p: &plan::ManeuverPlan) -> Array {
@@ -258,7 +261,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         TWO_BURN_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, t1: Dynamic, t2: Dynamic| {
             let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
-            let (t1, t2) = (number(&t1, "t1")?, number(&t2, "t2")?);
+            let (t1, t2) = (finite(&t1, "t1")?, finite(&t2, "t2")?);
             let tb = two_burn(m.inner.as_ref(), &c0, &c1, t1, t2).script()?;
             Ok(ManeuverPlan { solution: Solution::TwoBurn(Rc::new(tb)), modes: m.clone() })
         }
@@ -401,7 +404,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         "c(t): piecewise constant, a burn at t_j counted from t_j on (Eq. 56).",
         |p: &mut ManeuverPlan, t: Dynamic| Ok(p
             .modes
-            .wrap(p.plan().constants_at(number(&t, "t")?)))
+            .wrap(p.plan().constants_at(finite(&t, "t")?)))
     );
     reg!(
         engine,

@@ -1,8 +1,8 @@
 //! The functions and operators of the script's `Vec` (f64 vector) and `Mat` (f64 matrix)
 //! types (the types themselves are in [`super::convert`]).
 
-use super::convert::{matrix, vector, Matrix, Vector};
-use super::errors::{runtime_error, RhaiResult};
+use super::convert::{finite, matrix, vector, Matrix, Vector};
+use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::session::Session;
 use nalgebra::{DMatrix, DVector};
 use rhai::{Array, Dynamic, Engine, INT};
@@ -124,7 +124,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     op!(engine, get, |v: &mut Vector, i: INT| Ok(v.0[v.index(i)?]));
     op!(engine, set, |v: &mut Vector, i: INT, x: f64| {
         let k = v.index(i)?;
-        v.0[k] = x;
+        v.0[k] = finite(&Dynamic::from_float(x), "the component")?;
         Ok(())
     });
     op!(engine, set, |v: &mut Vector, i: INT, x: INT| {
@@ -149,7 +149,13 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     vec_ops!("+", |x: f64, y: f64| x + y);
     vec_ops!("-", |x: f64, y: f64| x - y);
     vec_ops!("*", |x: f64, y: f64| x * y);
-    vec_ops!("/", |x: f64, y: f64| x / y);
+    let div = |x: f64, y: f64| x / y;
+    op!(engine, "/", |a: &mut Vector, b: Vector| elementwise(a, &b, "/", div));
+    op!(engine, "/", |a: f64, b: Vector| Ok(Vector(b.0.map(|x| a / x))));
+    op!(engine, "/", |a: INT, b: Vector| Ok(Vector(b.0.map(|x| a as f64 / x))));
+    // Dividing by an infinity or zero would return zeros or infinities without a word.
+    op!(engine, "/", |a: &mut Vector, b: f64| Ok(Vector(&a.0 / divisor(b, "Vec / x")?)));
+    op!(engine, "/", |a: &mut Vector, b: INT| Ok(Vector(&a.0 / divisor(b as f64, "Vec / x")?)));
 
     reg!(
         engine,
@@ -281,8 +287,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     op!(engine, "*", |a: &mut Matrix, s: INT| Ok(Matrix(&a.0 * s as f64)));
     op!(engine, "*", |s: f64, a: Matrix| Ok(Matrix(a.0 * s)));
     op!(engine, "*", |s: INT, a: Matrix| Ok(Matrix(a.0 * s as f64)));
-    op!(engine, "/", |a: &mut Matrix, s: f64| Ok(Matrix(&a.0 / s)));
-    op!(engine, "/", |a: &mut Matrix, s: INT| Ok(Matrix(&a.0 / s as f64)));
+    op!(engine, "/", |a: &mut Matrix, s: f64| Ok(Matrix(&a.0 / divisor(s, "Mat / x")?)));
+    op!(engine, "/", |a: &mut Matrix, s: INT| Ok(Matrix(&a.0 / divisor(s as f64, "Mat / x")?)));
     op!(engine, "+", |a: &mut Matrix, b: Matrix| {
         same_shape(a, &b, "+")?;
         Ok(Matrix(&a.0 + &b.0))
@@ -295,23 +301,35 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     op!(engine, "==", |a: &mut Matrix, b: Matrix| Ok(a.0 == b.0));
 }
 
-/// Invert a square matrix, refusing singular or badly conditioned ones with the condition
-/// number in the message.
+/// Invert a square matrix by the core's one conditioning rule (equilibrated, so the scale of
+/// the entries does not matter: diag(1e155) inverts), refusing empty, non-finite and singular
+/// matrices with the reason (a NaN would otherwise reach the factorisation).
 pub fn invert(m: &DMatrix<f64>) -> RhaiResult<DMatrix<f64>> {
-    if !m.is_square() {
+    if !m.is_square() || m.is_empty() {
         return Err(runtime_error(format!(
-            "inverse needs a square Mat, got {}x{}",
+            "inverse needs a non-empty square Mat, got {}x{}",
             m.nrows(),
             m.ncols()
         )));
     }
-    let sv = m.clone().singular_values();
-    let (smax, smin) = (sv.max(), sv.min());
-    let cond = if smin > 0.0 { smax / smin } else { f64::INFINITY };
-    if !cond.is_finite() || cond > 1e15 {
+    if let Some(((i, j), x)) = m
+        .iter()
+        .enumerate()
+        .map(|(k, x)| ((k % m.nrows(), k / m.nrows()), x))
+        .find(|(_, x)| !x.is_finite())
+    {
         return Err(runtime_error(format!(
-            "matrix is singular (condition number {cond:.3e}); it has no inverse"
+            "inverse: entry ({i}, {j}) is {x}, not a finite number"
         )));
     }
-    m.clone().try_inverse().ok_or_else(|| runtime_error("matrix is singular; it has no inverse"))
+    crate::astro::linalg::equilibrated_inverse(m, "matrix").script()
+}
+
+/// A divisor that is finite and nonzero, or the error naming the operation.
+fn divisor(s: f64, what: &str) -> RhaiResult<f64> {
+    if s.is_finite() && s != 0.0 {
+        Ok(s)
+    } else {
+        Err(runtime_error(format!("{what}: the divisor must be finite and nonzero, got {s}")))
+    }
 }
