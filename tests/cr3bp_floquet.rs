@@ -169,7 +169,7 @@ fn floquet_transformation_is_identity_after_one_period() {
     for o in [stable_halo(), unstable_halo()] {
         let m = FloquetModes::new(o, &FloquetOptions::default()).unwrap();
         // P(T) = M exp(-Lambda T): exact up to the eigenvector accuracy.
-        let pt = m.floquet.stm(o.period).unwrap() * (-m.lambda() * o.period).exp();
+        let pt = m.stm(o.period).unwrap() * (-m.lambda() * o.period).exp();
         let err = (pt - Mat6::identity()).amax();
         assert!(err < 1e-8, "P(T) - I = {err:e}");
         // The P(t) used by the modes, at t0, T and 7T (wrapped), is I.
@@ -231,7 +231,7 @@ fn psi_serves_240_orbits_from_one_period() {
     let s = 0.37 * o.period;
     let t = 240.0 * o.period + s;
     let a = m.psi(t).unwrap();
-    let b = m.floquet.stm(s).unwrap() * m.basis * m.modal_exp(240.0 * o.period);
+    let b = m.stm(s).unwrap() * m.basis * m.modal_exp(240.0 * o.period);
     assert!((a - b).amax() < 1e-9 * b.amax());
     assert!(a.column(2).norm() < 10.0 * m.basis.column(2).norm().max(1.0));
 }

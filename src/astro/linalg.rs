@@ -21,10 +21,19 @@
 //! `a.lu().solve(b)`), with E^-1 = C^-1 A^-1 R^-1 for kappa; [`equilibrated_inverse`] inverts
 //! E itself, for matrices whose rows or columns differ by orders of magnitude. The same rule
 //! decides in all three ([`condition`]).
+//!
+//! # Null spaces without the SVD
+//! [`orthogonal_complement`], [`range_basis`], [`rank_gap`] and [`solve_rank_revealing`] are
+//! Householder QR (plain, or with column pivoting): nalgebra 0.35's SVD loses accuracy on
+//! matrices with a small non-zero singular value (dimforge/nalgebra#1172: M - I of an
+//! Earth-Moon DRO recomposed to 2e-3 relative), which is why the Floquet modes no longer use it.
 
 use crate::astro::{Error, Result};
 use nalgebra::allocator::Allocator;
-use nalgebra::{Complex, DefaultAllocator, Dim, DimMin, OMatrix, OVector, SMatrix, SVector, U1};
+use nalgebra::{
+    Complex, DMatrix, DVector, DefaultAllocator, Dim, DimMin, OMatrix, OVector, SMatrix, SVector,
+    U1,
+};
 
 /// A 3-vector (km, km/s, or nondimensional in the CR3BP).
 pub type Vec3 = SVector<f64, 3>;
@@ -237,6 +246,110 @@ where
     m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 
+/// An orthonormal basis of the vectors orthogonal to every `rows[j]` (6 - k vectors for k
+/// independent rows): the last 6 - k columns of the full Q of the QR of [rows^T | 0].
+pub fn orthogonal_complement(rows: &[Vec6]) -> Vec<Vec6> {
+    let k = rows.len();
+    let mut a = Mat6::zeros();
+    for (j, r) in rows.iter().enumerate() {
+        a.set_column(j, &(r / r.norm()));
+    }
+    let q = a.qr().q();
+    (k..6).map(|i| q.column(i).into_owned()).collect()
+}
+
+/// Householder QR with column-norm pivoting (Businger-Golub) of a (m x n): the explicit Q
+/// (m x m), R (m x n) and the column order.
+fn pivoted_qr(a: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>, Vec<usize>) {
+    let (m, n) = a.shape();
+    let mut r = a.clone();
+    let mut q = DMatrix::<f64>::identity(m, m);
+    let mut perm: Vec<usize> = (0..n).collect();
+    for k in 0..m.min(n) {
+        // Pivot: the remaining column of largest norm below row k.
+        let (mut best, mut bn) = (k, -1.0);
+        for j in k..n {
+            let cn = r.view((k, j), (m - k, 1)).norm();
+            if cn > bn {
+                best = j;
+                bn = cn;
+            }
+        }
+        r.swap_columns(k, best);
+        perm.swap(k, best);
+        let x = r.view((k, k), (m - k, 1)).into_owned();
+        let alpha = -x[0].signum() * x.norm();
+        if x.norm() == 0.0 {
+            continue;
+        }
+        let mut v = x.clone();
+        v[0] -= alpha;
+        let vn = v.norm();
+        if vn == 0.0 {
+            continue;
+        }
+        v /= vn;
+        // R <- (I - 2 v v^T) R on rows k.., Q <- Q (I - 2 v v^T).
+        let block = r.view((k, 0), (m - k, n)).into_owned();
+        let upd = &v * (v.transpose() * &block) * 2.0;
+        r.view_mut((k, 0), (m - k, n)).copy_from(&(block - upd));
+        let qb = q.view((0, k), (m, m - k)).into_owned();
+        let qupd = (&qb * &v) * v.transpose() * 2.0;
+        q.view_mut((0, k), (m, m - k)).copy_from(&(qb - qupd));
+    }
+    (q, r, perm)
+}
+
+/// A basic solution of a system that is singular by design, a x = b by pivoted QR treating
+/// |R_ii| <= rtol |R_00| as zero (a rank-deficient but consistent system gets an exact
+/// solution; an inconsistent one the least-squares one on the retained columns), and the
+/// numerical rank. Not a replacement for [`solve`]: it is for the one system whose rank drop is
+/// expected and harmless (the generalised eigenvector of the Floquet modes when a second
+/// multiplier pair sits at +1, where every solution is valid); a system that should be regular
+/// goes through [`solve`] and its conditioning rule.
+pub fn solve_rank_revealing(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    rtol: f64,
+) -> (DVector<f64>, usize) {
+    let n = a.ncols();
+    let (q, r, perm) = pivoted_qr(a);
+    let qtb = q.transpose() * b;
+    let r00 = r[(0, 0)].abs();
+    let mut rank = 0;
+    while rank < n.min(a.nrows()) && r[(rank, rank)].abs() > rtol * r00 {
+        rank += 1;
+    }
+    let mut y = DVector::<f64>::zeros(n);
+    for i in (0..rank).rev() {
+        let mut s = qtb[i];
+        for j in i + 1..rank {
+            s -= r[(i, j)] * y[j];
+        }
+        y[i] = s / r[(i, i)];
+    }
+    let mut x = DVector::<f64>::zeros(n);
+    for (i, &p) in perm.iter().enumerate() {
+        x[p] = y[i];
+    }
+    (x, rank)
+}
+
+/// An orthonormal basis of the dominant `k`-dimensional range of a (pivoted QR).
+pub fn range_basis(a: &DMatrix<f64>, k: usize) -> Vec<DVector<f64>> {
+    let (q, _, _) = pivoted_qr(a);
+    (0..k).map(|i| q.column(i).into_owned()).collect()
+}
+
+/// The smallest |R_ii| / |R_00| of the pivoted QR of a: ~ its smallest singular value
+/// relative to the largest (a rank check without the SVD).
+pub fn rank_gap(a: &DMatrix<f64>) -> f64 {
+    let (_, r, _) = pivoted_qr(a);
+    let k = a.nrows().min(a.ncols());
+    let r00 = r[(0, 0)].abs();
+    (0..k).map(|i| r[(i, i)].abs() / r00).fold(f64::INFINITY, f64::min)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -276,5 +389,31 @@ mod tests {
         let inv = dynamic.clone().try_inverse().unwrap();
         let kappa = condition(&dynamic, &inv);
         assert!(kappa > 1.0 && kappa < 10.0, "{kappa}");
+    }
+
+    #[test]
+    fn rank_revealing_solve_of_a_consistent_singular_system() {
+        // Rank 4 of 6: a = U diag(5, 3, 1, 1e-3, 0, 0) V^T with rotations for U, V.
+        let u = Mat6::from_fn(|i, j| ((i * 3 + j * 5) as f64 * 0.37).sin()).qr().q();
+        let v = Mat6::from_fn(|i, j| ((i * 7 + j * 2) as f64 * 0.23).cos()).qr().q();
+        let s = Mat6::from_diagonal(&Vec6::new(5.0, 3.0, 1.0, 1e-3, 0.0, 0.0));
+        let a = u * s * v.transpose();
+        let x0 = Vec6::new(0.3, -0.2, 0.5, 0.1, 0.7, -0.4);
+        let b = a * x0;
+        let ad = DMatrix::from_column_slice(6, 6, a.as_slice());
+        let bd = DVector::from_column_slice(b.as_slice());
+        let (x, rank) = solve_rank_revealing(&ad, &bd, 1e-10);
+        assert_eq!(rank, 4);
+        assert!((&ad * &x - &bd).norm() < 1e-14, "{}", (&ad * &x - &bd).norm());
+        // The complement of three rows is orthogonal to them and orthonormal.
+        let rows = [u.column(0).into_owned(), u.column(1).into_owned(), v.column(2).into_owned()];
+        let c = orthogonal_complement(&rows);
+        for w in &c {
+            assert!((w.norm() - 1.0).abs() < 1e-15);
+            for r in &rows {
+                assert!(w.dot(r).abs() < 1e-15);
+            }
+        }
+        assert!(rank_gap(&ad) < 1e-15 && rank_gap(&DMatrix::identity(3, 3)) == 1.0);
     }
 }

@@ -45,6 +45,10 @@ pub enum ModeKind {
     Stable,
     /// Grows exponentially (unstable real eigenvalue).
     Unstable,
+    /// A member of a Floquet block near a bifurcation or a resonance: a basis vector of an
+    /// invariant subspace whose exponents are within ~sigma / T of each other (or of zero); it
+    /// can grow linearly or be slightly stable or unstable, not one of these alone.
+    Degenerate,
 }
 
 impl ModeKind {
@@ -56,6 +60,7 @@ impl ModeKind {
             ModeKind::Center => "center",
             ModeKind::Stable => "stable",
             ModeKind::Unstable => "unstable",
+            ModeKind::Degenerate => "degenerate",
         }
     }
 }

@@ -1,15 +1,17 @@
 //! ln(M) and the Lyapunov-Floquet transformation of a periodic chief (B&S Eq. 5-7):
 //! Lambda and P(t) = Phi(t, t0) exp(-Lambda (t - t0)), T-periodic with P(t0 + kT) = I.
 //!
-//! The CR3BP modes build Lambda from the Jordan form (Eq. 37,
-//! [`crate::astro::modes::floquet`]), with [`LyapunovFloquet::with_lambda`]. [`matrix_log`] and
-//! [`LyapunovFloquet::from_log`] (Lambda = ln(M) / T, Eq. 7 without eigenvectors) are kept as
-//! the independent oracle the tests hold the Jordan-form Lambda against, and as the route to
-//! Lambda for a chief the modes refuse (a Keplerian monodromy, six unit multipliers); no
-//! script path uses them.
+//! The CR3BP modes build Lambda = V L V^-1 from their real block form (Eq. 37,
+//! [`crate::astro::modes::floquet`]), with the closed-form [`log_2x2`] / [`exp_2x2`] on the
+//! 2x2 blocks near a bifurcation and [`matrix_log`] on the larger ones. [`matrix_log`] and
+//! [`LyapunovFloquet::from_log`] (Lambda = ln(M) / T, Eq. 7 without eigenvectors) are also the
+//! independent oracle the tests hold the block-form Lambda against, and the route to Lambda for
+//! a chief the modes refuse (a Keplerian monodromy in a non-symplectic state); no script path
+//! uses [`LyapunovFloquet`].
 
 use super::Monodromy;
 use crate::astro::{Error, Mat6, Result};
+use nalgebra::Matrix2;
 
 /// Gauss-Legendre nodes and weights on [0, 1] (Newton on the Legendre recurrence).
 fn gauss_legendre01(n: usize) -> Vec<(f64, f64)> {
@@ -130,6 +132,75 @@ impl LyapunovFloquet {
     }
 }
 
+// Closed-form exp and log of a real 2x2 matrix, stable where its eigenvalues meet (the
+// Floquet blocks near a bifurcation).
+//
+// Any real 2x2 A = m I + N with m = tr(A) / 2 and N = A - m I has N^2 = d I, d = m^2 - det A
+// (Cayley-Hamilton). So every analytic f(A) = a I + b N, with b the divided difference of f
+// over the eigenvalues m +- sqrt(d):
+//
+// - exp(A s) = e^{m s} (cosh(r s) I + sinh(r s) / r N), r = sqrt(d) (d > 0), with cos/sin
+//   for d < 0 (r = sqrt(-d)) and I + s N for d = 0;
+// - ln(A) = ln(det A) / 2 I + g N with g = atanh(r / m) / r (d > 0), atan2(r, m) / r (d < 0),
+//   1 / m (d = 0): the principal real logarithm, defined when no eigenvalue is <= 0.
+//
+// The divided differences stay finite as d -> 0 (a pair merging into a Jordan block), unlike
+// an eigenvector formula.
+
+fn split(a: &Matrix2<f64>) -> (f64, Matrix2<f64>, f64) {
+    let m = 0.5 * (a[(0, 0)] + a[(1, 1)]);
+    let n = a - Matrix2::identity() * m;
+    // d from N itself (N^2 = d I): -det N, no cancellation against m^2.
+    let d = -(n[(0, 0)] * n[(1, 1)] - n[(0, 1)] * n[(1, 0)]);
+    (m, n, d)
+}
+
+/// exp(A s).
+pub fn exp_2x2(a: &Matrix2<f64>, s: f64) -> Matrix2<f64> {
+    let (m, n, d) = split(a);
+    let (c, k) = if d > 0.0 {
+        let r = d.sqrt();
+        ((r * s).cosh(), (r * s).sinh() / r)
+    } else if d < 0.0 {
+        let r = (-d).sqrt();
+        ((r * s).cos(), (r * s).sin() / r)
+    } else {
+        (1.0, s)
+    };
+    (Matrix2::identity() * c + n * k) * (m * s).exp()
+}
+
+/// The principal real logarithm, or None if an eigenvalue is real and <= 0.
+pub fn log_2x2(a: &Matrix2<f64>) -> Option<Matrix2<f64>> {
+    let (m, n, d) = split(a);
+    let det = m * m - d;
+    if det <= 0.0 {
+        return None;
+    }
+    let g = if d > 0.0 {
+        let r = d.sqrt();
+        if m <= r {
+            return None; // a real eigenvalue m - r <= 0
+        }
+        let x = r / m;
+        // atanh(x) / r without cancellation for small x.
+        if x < 1e-8 {
+            1.0 / m
+        } else {
+            0.5 * (2.0 * x / (1.0 - x)).ln_1p() / r
+        }
+    } else if d < 0.0 {
+        let r = (-d).sqrt();
+        r.atan2(m) / r
+    } else {
+        if m <= 0.0 {
+            return None;
+        }
+        1.0 / m
+    };
+    Some(Matrix2::identity() * (0.5 * det.ln()) + n * g)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,5 +217,38 @@ mod tests {
         let a = Mat6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 * 0.1 - 0.2);
         let l = matrix_log(&a.exp()).unwrap();
         assert!((l.exp() - a.exp()).norm() < 1e-12 * a.exp().norm());
+    }
+
+    fn check(a: Matrix2<f64>) {
+        let l = log_2x2(&a).unwrap();
+        let back = exp_2x2(&l, 1.0);
+        assert!((back - a).amax() < 1e-13 * a.amax().max(1.0), "{a} -> {l} -> {back}");
+    }
+
+    #[test]
+    fn log_inverts_exp_in_every_regime() {
+        check(Matrix2::new(2.0, 0.3, 0.1, 0.7)); // real distinct
+        check(Matrix2::new(0.6, -0.8, 0.8, 0.6)); // rotation
+        check(Matrix2::new(1.0, 2.0, 0.0, 1.0)); // Jordan at 1
+        check(Matrix2::new(1.0, 1e-9, -1e-9, 1.0)); // rotation by 1e-9
+        check(Matrix2::new(1.0 + 1e-9, 1.0, 0.0, 1.0 - 1e-9)); // nearly Jordan
+        check(Matrix2::new(-0.99, 0.1, -0.5, -0.99)); // rotation near pi
+        assert!(log_2x2(&Matrix2::new(-2.0, 0.0, 0.0, -0.5)).is_none());
+        assert!(log_2x2(&Matrix2::new(-1.0, 1.0, 0.0, -1.0)).is_none());
+    }
+
+    #[test]
+    fn exp_matches_the_series() {
+        for a in [
+            Matrix2::new(0.2, 0.3, -0.1, 0.05),
+            Matrix2::new(0.0, 1.0, 0.0, 0.0),
+            Matrix2::new(0.1, -2.0, 2.0, 0.1),
+        ] {
+            for s in [0.0, 0.3, -1.7, 4.0] {
+                let e = exp_2x2(&a, s);
+                let r = (a * s).exp();
+                assert!((e - r).amax() < 1e-13 * r.amax(), "{a} s={s}");
+            }
+        }
     }
 }

@@ -5,13 +5,15 @@
 //! | file | what it holds |
 //! |---|---|
 //! | `mod.rs` | [`PeriodicChief`], [`NumericalChief`], [`monodromy`]: the chief and its STM over one period, M = Phi(t0 + T, t0) |
-//! | [`spectrum`] | the multipliers (real Schur form), eigenvectors (complex inverse iteration), stability indices, and the one classification of the multipliers ([`spectrum::classify`]) |
+//! | [`spectrum`] | the multipliers (real Schur form), eigenvectors (complex inverse iteration), stability indices, and the one classification of the multipliers ([`spectrum::classify`] on the stability indices, one tolerance sigma) |
+//! | [`symplectic`] | the symplectic form the CR3BP STM preserves, its defect, and the invariant Omega-complements of the Floquet blocks near a bifurcation |
 //! | [`logm`] | ln(M) and the Lyapunov-Floquet transformation Lambda, P(t) (Eq. 5-7) |
 //!
 //! The Floquet *modes* built from the spectrum are in [`crate::astro::modes::floquet`].
 
 pub mod logm;
 pub mod spectrum;
+pub mod symplectic;
 
 use crate::astro::dynamics::Dynamics;
 use crate::astro::integrate::{propagate_stm, Options, StmTrajectory};

@@ -37,7 +37,7 @@ pub struct FamilyMember {
     pub jacobi: f64,
     /// Stability indices nu = (lambda + 1/lambda) / 2 (see [`spectrum::stability_indices`]).
     pub stability: [Complex<f64>; 2],
-    /// Center frequencies arg(lambda) / T of the center pairs ([`spectrum::classify`]),
+    /// Center frequencies arg(lambda) / T of the center pairs ([`spectrum::center_frequencies`]),
     /// decreasing (rad/TU).
     pub frequencies: Vec<f64>,
     /// Smallest distance to P2 (LU).
@@ -160,7 +160,7 @@ fn member_of(model: &Cr3bpModel, kind: OrbitKind, c: &Correction) -> Result<Fami
         period,
         jacobi: model.dynamics.jacobi(&a),
         stability: spectrum::stability_indices(&m),
-        frequencies: spectrum::classify(&spectrum::eigenvalues(&m)?).frequencies(period),
+        frequencies: spectrum::center_frequencies(&m, period)?,
         perilune_radius: rp,
         amplitude,
     })

@@ -118,12 +118,13 @@ impl GeometricElements {
         let stm = Self::one_period(&relative, &orbit.state0, orbit.period, &opts)?;
         let m = stm.final_stm();
         let multipliers = spectrum::eigenvalues(&m)?;
-        let classes = spectrum::classify(&multipliers);
+        let config = spectrum::classify(spectrum::stability_indices(&m), spectrum::SIGMA);
+        let centers = spectrum::center_members(&config, &multipliers);
         let mut pairs = Vec::new();
         for (i, l) in multipliers.into_iter().enumerate() {
             // Only the oscillatory modes need eigenvectors (not the trivial Jordan pair at +1,
             // where inverse iteration is inaccurate).
-            if classes.is_center_member(i) {
+            if centers.contains(&i) {
                 pairs.push((l, spectrum::eigenvector(&m, l)?));
             } else {
                 pairs.push((l, CVec6::zeros()));
@@ -144,7 +145,8 @@ impl GeometricElements {
     ) -> Result<Self> {
         let target0 = stm.initial_state();
         let frame0 = Cr3bpLvlh::new(&relative.cr3bp, &target0)?;
-        let modes = oscillatory_modes(eigenpairs, &frame0);
+        let stability = spectrum::stability_indices(&stm.final_stm());
+        let modes = oscillatory_modes(eigenpairs, stability, &frame0);
         let multipliers: Vec<Complex<f64>> = eigenpairs.iter().map(|(l, _)| *l).collect();
         let mode = select_mode(&modes, choice, &multipliers)?;
         let (eigenvector0, checks) = normalize_eigenvector(&mode.eigenvector)?;

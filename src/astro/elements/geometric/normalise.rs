@@ -60,21 +60,24 @@ impl OscillatoryMode {
     }
 }
 
-/// The oscillatory eigenpairs of the LVLH monodromy: the center pairs of the classification
-/// ([`spectrum::classify`]), each by its Im > 0 member. `eigenpairs` are (multiplier,
+/// The oscillatory eigenpairs of the LVLH monodromy: the pairs on the unit circle of the
+/// classification of its stability indices `stability` ([`spectrum::classify`],
+/// [`spectrum::center_members`]), each by its Im > 0 member. `eigenpairs` are (multiplier,
 /// eigenvector) in LVLH components; `frame0` is the LVLH frame at the epoch (for the
 /// out-of-plane fraction in the rotating frame).
 pub fn oscillatory_modes(
     eigenpairs: &[(Complex<f64>, CVec6)],
+    stability: [Complex<f64>; 2],
     frame0: &Cr3bpLvlh,
 ) -> Vec<OscillatoryMode> {
     let ct = frame0.rotation().transpose();
     let multipliers: Vec<Complex<f64>> = eigenpairs.iter().map(|(l, _)| *l).collect();
-    let spectrum = spectrum::classify(&multipliers);
+    let config = spectrum::classify(stability, spectrum::SIGMA);
+    let centers = spectrum::center_members(&config, &multipliers);
     let mut modes: Vec<OscillatoryMode> = eigenpairs
         .iter()
         .enumerate()
-        .filter(|(i, _)| spectrum.is_center_member(*i))
+        .filter(|(i, _)| centers.contains(i))
         .map(|(_, (l, v))| {
             let re = ct * Vec3::new(v[0].re, v[1].re, v[2].re);
             let im = ct * Vec3::new(v[0].im, v[1].im, v[2].im);
@@ -310,6 +313,8 @@ mod tests {
         ];
         let v = CVec6::from_element(Complex::new(1.0, 0.5));
         let pairs: Vec<_> = ev.iter().map(|&(re, im)| (Complex::new(re, im), v)).collect();
-        assert!(oscillatory_modes(&pairs, &frame0).is_empty());
+        let nu = |z: Complex<f64>| (z + 1.0 / z) * 0.5;
+        let stability = [nu(pairs[0].0), nu(pairs[4].0)];
+        assert!(oscillatory_modes(&pairs, stability, &frame0).is_empty());
     }
 }
