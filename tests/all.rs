@@ -9,6 +9,7 @@ mod control;
 mod core_bindings;
 mod cr3bp_core;
 mod cr3bp_floquet;
+mod floquet_configurations;
 mod fuzz;
 mod geometric_elements;
 mod integrate;
