@@ -10,6 +10,7 @@ mod core_bindings;
 mod cr3bp_core;
 mod cr3bp_floquet;
 mod floquet_configurations;
+mod floquet_orbits;
 mod fuzz;
 mod geometric_elements;
 mod integrate;
