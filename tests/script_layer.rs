@@ -194,3 +194,46 @@ fn the_mode_figure_takes_its_axis_unit_from_the_modes_not_their_label() {
         assert!(svg.contains(&format!("x (radial) {unit}")), "{modes}: {unit}");
     }
 }
+
+#[test]
+fn floquet_modes_and_an_impulsive_plan_on_the_9_2_nrho() {
+    // JPL catalogue state of the 6.550 d L2 southern NRHO (9:2), earth-moon-jpl units. Its
+    // flip pair (multipliers -0.4997, -2.0011) used to stop modes() with "no real Lambda".
+    let code = "let em = cr3bp(\"earth-moon-jpl\");
+        let o = em.correct([1.0194950346315226, 0.0, -0.18029589057453502, 0.0,
+            -0.09768627834860942, 0.0], 1.4777635110415546);
+        let m = o.modes();
+        let T = o.period;
+        let dx = em.from_km([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let c = m.constants(dx);
+        let back = m.state(c, 0.0) - dx;
+        let later = m.state(c, 2.3 * T);
+        let c_later = m.constants(later, 2.3 * T);
+        let psi = m.psi(0.7 * T);
+        let times = [];
+        for k in 1..=8 { times.push(k * T / 8.0); }
+        let plan = m.plan_impulsive(c, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0], #{ times: times });
+        let mn = o.modes(#{ normalized: true });
+        let cn = mn.constants(dx, 0.3 * T);
+        #{ kinds: m.kinds, names: m.names, ev: m.eigenvalues, back: back.norm() / dx.norm(),
+           c_err: (c_later - c).norm() / c.norm(), psi00: psi[0][0],
+           burns: plan.burns.len(), dv: plan.total_dv,
+           normalised_back: (mn.state(cn, 0.3 * T) - dx).norm() / dx.norm() }";
+    let out = engine().eval("<t>", &mut Scope::new(), code).unwrap();
+    let map = out.cast::<rhai::Map>();
+    let strings = |k: &str| -> Vec<String> {
+        map[k].clone().into_array().unwrap().into_iter().map(|v| v.into_string().unwrap()).collect()
+    };
+    let f = |k: &str| map[k].as_float().unwrap();
+    assert_eq!(strings("kinds"), ["trivial", "drift", "center", "center", "stable", "unstable"]);
+    assert_eq!(strings("names")[4..], ["stable (flip)", "unstable (flip)"]);
+    let ev = map["ev"].clone().into_array().unwrap();
+    let re = |i: usize| ev[i].clone().cast::<rhai::Map>()["re"].as_float().unwrap();
+    assert!((re(4) + 0.4997).abs() < 1e-3 && (re(5) + 2.0011).abs() < 1e-3, "{ev:?}");
+    assert!(f("back") < 1e-12, "round trip at t0: {}", f("back"));
+    // The constants of a state propagated by the modes over 2.3 periods are the same.
+    assert!(f("c_err") < 1e-9, "constants after 2.3 T: {}", f("c_err"));
+    assert!(f("psi00").is_finite() && f("normalised_back") < 1e-10);
+    // Back to the chief from 1 km: a finite plan with burns.
+    assert!(map["burns"].as_int().unwrap() >= 1 && f("dv") > 0.0 && f("dv") < 1e-4, "{map:?}");
+}

@@ -297,7 +297,8 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Modes",
         "kinds",
         "array",
-        "Kind of each mode: trivial, drift, center, stable or unstable.",
+        "Kind of each mode: trivial, drift, center, stable, unstable or degenerate (a Floquet \
+        block near a bifurcation).",
         |m: &mut Modes| {
             Ok(m.inner
                 .kinds()
