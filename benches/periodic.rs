@@ -1,5 +1,5 @@
 //! Periodic-orbit benchmarks: the monodromy, a fixed-period correction, the Floquet
-//! decomposition and a whole family. Run with `cargo bench --bench periodic`.
+//! decomposition (B&S's stable halo and the 9:2 NRHO) and a whole family. Run with `cargo bench --bench periodic`.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -38,6 +38,25 @@ fn periodic(c: &mut Criterion) {
     c.bench_function("Floquet decomposition (monodromy, eigenvectors, basis)", |b| {
         b.iter(|| {
             FloquetModes::new(black_box(&orbit), &FloquetOptions::default()).expect("decomposes")
+        })
+    });
+    // The 9:2 L2 southern NRHO (JPL catalogue state, 6.550 d): a flip pair, P 2T-periodic.
+    // Target (issue 12): under 5 ms.
+    let jpl = relmo::astro::dynamics::cr3bp::Cr3bpModel::by_name("earth-moon-jpl").expect("named");
+    let nrho = relmo::astro::Vec6::new(
+        1.0194950346315226,
+        0.0,
+        -0.18029589057453502,
+        0.0,
+        -0.09768627834860942,
+        0.0,
+    );
+    let nrho =
+        PeriodicOrbit::correct_guess(jpl, &nrho, 1.4777635110415546, &CorrectorOptions::default())
+            .expect("the NRHO corrects");
+    c.bench_function("Floquet modes of the 9:2 NRHO (flip pair, 1e-12)", |b| {
+        b.iter(|| {
+            FloquetModes::new(black_box(&nrho), &FloquetOptions::default()).expect("decomposes")
         })
     });
     let mut group = c.benchmark_group("family");
