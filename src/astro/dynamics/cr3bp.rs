@@ -232,14 +232,16 @@ impl Dynamics for Cr3bp {
 /// convert nondimensional states to km, s and km/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cr3bpModel {
-    /// The system (name, mu, lu km, tu s); "custom" for [`Cr3bpModel::custom`].
+    /// The system (name, mu, lu km, tu s, primaries and their radii); "custom" for
+    /// [`Cr3bpModel::custom`].
     pub system: Cr3bpSystem,
     /// The equations of motion.
     pub dynamics: Cr3bp,
 }
 
 impl Cr3bpModel {
-    /// A model from a system record, validating 0 < mu <= 0.5, lu > 0, tu > 0 (all finite).
+    /// A model from a system record, validating 0 < mu <= 0.5, lu > 0, tu > 0, radii >= 0 (all
+    /// finite) and r1 + r2 < lu.
     pub fn from_system(system: Cr3bpSystem) -> Result<Self> {
         let dynamics = Cr3bp::new(system.mu)?;
         for (name, v) in [("length unit lu (km)", system.lu), ("time unit tu (s)", system.tu)] {
@@ -248,13 +250,45 @@ impl Cr3bpModel {
                 return Err(Error::invalid(name, format!("{v} must be > 0")));
             }
         }
+        for (name, r) in
+            [("radius of P1 (km)", system.radii[0]), ("radius of P2 (km)", system.radii[1])]
+        {
+            require_finite(name, r)?;
+            if r < 0.0 {
+                return Err(Error::invalid(name, format!("{r} must be >= 0")));
+            }
+        }
+        if system.radii[0] + system.radii[1] >= system.lu {
+            return Err(Error::invalid(
+                "primary radii",
+                format!(
+                    "r1 + r2 = {} km must be less than the distance between the primaries, lu = {} km",
+                    system.radii[0] + system.radii[1],
+                    system.lu
+                ),
+            ));
+        }
         Ok(Cr3bpModel { system, dynamics })
     }
 
     /// A custom system from mu, length unit `lu` (km) and time unit `tu` (s), validated as in
-    /// [`Cr3bpModel::from_system`].
+    /// [`Cr3bpModel::from_system`]. The primaries' radii are unknown (0): orbits are not
+    /// checked against their surfaces; see [`Cr3bpModel::custom_with_radii`].
     pub fn custom(mu: f64, lu: f64, tu: f64) -> Result<Self> {
-        Self::from_system(Cr3bpSystem { name: "custom", mu, lu, tu })
+        Self::custom_with_radii(mu, lu, tu, [0.0, 0.0])
+    }
+
+    /// A custom system with the radii of P1 and P2 (km, >= 0, 0 = unknown) for collision
+    /// checks; the two bodies must not overlap (r1 + r2 < lu).
+    pub fn custom_with_radii(mu: f64, lu: f64, tu: f64, radii: [f64; 2]) -> Result<Self> {
+        Self::from_system(Cr3bpSystem {
+            name: "custom",
+            mu,
+            lu,
+            tu,
+            primaries: ["P1", "P2"],
+            radii,
+        })
     }
 
     /// A named system (case-insensitive, e.g. "earth-moon"); the error lists the known names.
