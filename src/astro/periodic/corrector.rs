@@ -1,5 +1,5 @@
 //! Differential correction of periodic orbits symmetric about the xz-plane (perpendicular
-//! crossings), the halo, Lyapunov and DRO families of the Earth-Moon CR3BP.
+//! crossings): halo, planar and vertical Lyapunov, and DRO families of any CR3BP.
 //!
 //! A symmetric orbit starts on the xz-plane with x0 = (x, 0, z, 0, ydot, 0) and crosses it
 //! perpendicularly again at the half period: y = xdot = zdot = 0 at t = T/2. The unknowns are
@@ -57,8 +57,12 @@ pub struct CorrectorOptions {
     pub max_iterations: usize,
     /// Integration settings (default rtol = atol = 1e-12, REPRO.md).
     pub integration: Options,
-    /// Largest Newton step (max-norm of du), default 0.05: longer steps are scaled down.
+    /// Largest Newton step (max-norm of du ./ `step_scale`), default 0.05: longer steps are
+    /// scaled down.
     pub max_step: f64,
+    /// Scale of each unknown (x0, z0, ydot0, T/2) for `max_step`; default 1 (plain LU, LU/TU,
+    /// TU). Families set it to their system's scale so that one limit suits every mass ratio.
+    pub step_scale: Unknowns,
 }
 
 impl Default for CorrectorOptions {
@@ -68,6 +72,7 @@ impl Default for CorrectorOptions {
             max_iterations: 25,
             integration: Options::default(),
             max_step: 0.05,
+            step_scale: Unknowns::repeat(1.0),
         }
     }
 }
@@ -248,6 +253,9 @@ pub fn correct(
         u[1] = 0.0;
     }
     let mut residual = f64::INFINITY;
+    // Newton that stops gaining (4 iterations without halving the best residual, once it is
+    // near the tolerance) has hit the integration's noise floor: give up early.
+    let (mut best, mut stalled) = (f64::INFINITY, 0);
     for it in 0..=opts.max_iterations {
         crate::astro::interrupt::check()?;
         let (g, j, half) = crossing(model, &u, planar, &opts.integration)?;
@@ -260,8 +268,18 @@ pub fn correct(
         if residual < opts.tol {
             return Ok(Correction { u, iterations: it, residual, jacobian: j, half, planar });
         }
-        if it == opts.max_iterations {
-            break;
+        if residual < 0.5 * best {
+            best = residual;
+            stalled = 0;
+        } else {
+            stalled += 1;
+        }
+        if it == opts.max_iterations || (stalled >= 4 && best < 1e3 * opts.tol) {
+            return Err(Error::NoConvergence {
+                what: "periodic-orbit corrector",
+                iterations: it,
+                residual,
+            });
         }
         let mut a = SMatrix::<f64, 4, 4>::zeros();
         a.fixed_view_mut::<3, 4>(0, 0).copy_from(&j);
@@ -272,7 +290,7 @@ pub fn correct(
                 u[0], u[1], u[2], u[3]
             ))
         })?;
-        let step = du.amax();
+        let step = du.component_div(&opts.step_scale).amax();
         u += if step > opts.max_step { du * (opts.max_step / step) } else { du };
     }
     Err(Error::NoConvergence {
@@ -280,4 +298,20 @@ pub fn correct(
         iterations: opts.max_iterations,
         residual,
     })
+}
+
+/// One more Newton step from a converged orbit under the same constraint, kept if it lowers
+/// the residual (the corrector stops at its tolerance, which may leave 1e-12 where 1e-14 is
+/// within reach): for orbits handed to the user.
+pub fn polish(
+    model: &Cr3bp,
+    c: Correction,
+    constraint: &Constraint,
+    opts: &CorrectorOptions,
+) -> Correction {
+    let o = CorrectorOptions { tol: 0.1 * c.residual, max_iterations: 1, ..*opts };
+    match correct(model, c.u, c.planar, constraint, &o) {
+        Ok(p) if p.residual < c.residual => p,
+        _ => c,
+    }
 }

@@ -1,114 +1,76 @@
-//! Initial guesses of the families: Richardson's third-order halo and the linearised planar
-//! Lyapunov orbit about a collinear point.
+//! First guesses of the families from the linearisation about a collinear point (planar and
+//! vertical Lyapunov orbits) and a small circular retrograde orbit about P2 (the DRO seed).
+//! Halos need no analytic guess: they start at their bifurcation from the planar Lyapunov
+//! family ([`super::families`]).
 
+use super::corrector::Unknowns;
 use crate::astro::dynamics::cr3bp::Cr3bp;
-use crate::astro::{Error, Result, Vec6};
+use crate::astro::Result;
+use std::f64::consts::PI;
 
-/// Distance gamma of collinear point L`l` (1 or 2) from P2.
-pub(super) fn gamma(model: &Cr3bp, l: usize) -> Result<f64> {
-    let x = model.collinear_point(l)?.x;
-    Ok((x - (1.0 - model.mu)).abs())
+/// A collinear point with its linearisation (Szebehely; Richardson 1980, Eq. 8 with n = 2).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Collinear {
+    /// Which point (1, 2 or 3).
+    pub l: usize,
+    /// x of the point.
+    pub x: f64,
+    /// Distance to the nearer primary (P2 for L1, L2; P1 for L3).
+    pub gamma: f64,
+    /// c2 = (1 - mu) / r1^3 + mu / r2^3 (U_xx = 1 + 2 c2, U_zz = -c2).
+    pub c2: f64,
+    /// In-plane center frequency lambda: lambda^4 + (c2 - 2) lambda^2 - (c2 - 1)(1 + 2 c2) = 0.
+    pub lambda: f64,
+    /// y / x amplitude ratio of the in-plane oscillation, (lambda^2 + 1 + 2 c2) / (2 lambda).
+    pub k: f64,
 }
 
-/// Richardson's (1980) third-order halo about L1 or L2 at tau1 = 0 (the z-extreme crossing):
-/// the state (x, 0, z, 0, ydot, 0) and the period (TU) for the out-of-plane amplitude `az`
-/// (LU). Richardson's frame is centred at the libration point, unit gamma, axes parallel to
-/// the rotating frame's; class I (`north`) has z > 0 here. Coefficients as in Richardson,
-/// "Analytic construction of periodic orbits about the collinear points", Celestial Mechanics
-/// 22 (1980), with c_n of Eq. (8) there.
-pub(super) fn richardson_halo(
-    model: &Cr3bp,
-    l: usize,
-    az: f64,
-    north: bool,
-) -> Result<(Vec6, f64)> {
-    let mu = model.mu;
-    let g = gamma(model, l)?;
-    let cn = |n: i32| -> f64 {
-        let sgn = if n % 2 == 0 { 1.0 } else { -1.0 };
-        match l {
-            1 => (mu + sgn * (1.0 - mu) * g.powi(n + 1) / (1.0 - g).powi(n + 1)) / g.powi(3),
-            _ => (sgn * mu + sgn * (1.0 - mu) * g.powi(n + 1) / (1.0 + g).powi(n + 1)) / g.powi(3),
-        }
-    };
-    let (c2, c3, c4) = (cn(2), cn(3), cn(4));
-    let lam = (0.5 * (2.0 - c2 + (9.0 * c2 * c2 - 8.0 * c2).sqrt())).sqrt();
-    let k = (lam * lam + 1.0 + 2.0 * c2) / (2.0 * lam);
-    let delta = lam * lam - c2;
-    let d1 = 3.0 * lam * lam / k * (k * (6.0 * lam * lam - 1.0) - 2.0 * lam);
-    let d2 = 8.0 * lam * lam / k * (k * (11.0 * lam * lam - 1.0) - 2.0 * lam);
-    let a21 = 3.0 * c3 * (k * k - 2.0) / (4.0 * (1.0 + 2.0 * c2));
-    let a22 = 3.0 * c3 / (4.0 * (1.0 + 2.0 * c2));
-    let a23 =
-        -3.0 * c3 * lam / (4.0 * k * d1) * (3.0 * k.powi(3) * lam - 6.0 * k * (k - lam) + 4.0);
-    let a24 = -3.0 * c3 * lam / (4.0 * k * d1) * (2.0 + 3.0 * k * lam);
-    let b21 = -3.0 * c3 * lam / (2.0 * d1) * (3.0 * k * lam - 4.0);
-    let b22 = 3.0 * c3 * lam / d1;
-    let d21 = -c3 / (2.0 * lam * lam);
-    let w9 = 9.0 * lam * lam;
-    let a31 = -9.0 * lam / (4.0 * d2) * (4.0 * c3 * (k * a23 - b21) + k * c4 * (4.0 + k * k))
-        + (w9 + 1.0 - c2) / (2.0 * d2)
-            * (3.0 * c3 * (2.0 * a23 - k * b21) + c4 * (2.0 + 3.0 * k * k));
-    let a32 = -9.0 * lam / (4.0 * d2) * (4.0 * c3 * (k * a24 - b22) + k * c4)
-        - 3.0 / (2.0 * d2) * (w9 + 1.0 - c2) * (c3 * (k * b22 + d21 - 2.0 * a24) - c4);
-    let b31 = 3.0 / (8.0 * d2)
-        * (8.0 * lam * (3.0 * c3 * (k * b21 - 2.0 * a23) - c4 * (2.0 + 3.0 * k * k))
-            + (w9 + 1.0 + 2.0 * c2) * (4.0 * c3 * (k * a23 - b21) + k * c4 * (4.0 + k * k)));
-    let b32 = 1.0 / d2
-        * (9.0 * lam * (c3 * (k * b22 + d21 - 2.0 * a24) - c4)
-            + 3.0 / 8.0 * (w9 + 1.0 + 2.0 * c2) * (4.0 * c3 * (k * a24 - b22) + k * c4));
-    let d31 = 3.0 / (64.0 * lam * lam) * (4.0 * c3 * a24 + c4);
-    let d32 = 3.0 / (64.0 * lam * lam) * (4.0 * c3 * (a23 - d21) + c4 * (4.0 + k * k));
-    let den = 2.0 * lam * (lam * (1.0 + k * k) - 2.0 * k);
-    let s1 = (1.5 * c3 * (2.0 * a21 * (k * k - 2.0) - a23 * (k * k + 2.0) - 2.0 * k * b21)
-        - 0.375 * c4 * (3.0 * k.powi(4) - 8.0 * k * k + 8.0))
-        / den;
-    let s2 =
-        (1.5 * c3 * (2.0 * a22 * (k * k - 2.0) + a24 * (k * k + 2.0) + 2.0 * k * b22 + 5.0 * d21)
-            + 0.375 * c4 * (12.0 - k * k))
-            / den;
-    let l1 = -1.5 * c3 * (2.0 * a21 + a23 + 5.0 * d21) - 0.375 * c4 * (12.0 - k * k)
-        + 2.0 * lam * lam * s1;
-    let l2 = 1.5 * c3 * (a24 - 2.0 * a22) + 1.125 * c4 + 2.0 * lam * lam * s2;
-    let azn = az / g;
-    let ax2 = -(l2 * azn * azn + delta) / l1;
-    if ax2.is_nan() || ax2 <= 0.0 {
-        return Err(Error::invalid("Richardson halo", format!("no halo with Az = {az} LU")));
+impl Collinear {
+    pub(super) fn new(model: &Cr3bp, l: usize) -> Result<Self> {
+        let mu = model.mu;
+        let x = model.collinear_point(l)?.x;
+        let (r1, r2) = ((x + mu).abs(), (x - 1.0 + mu).abs());
+        let gamma = if l == 3 { r1 } else { r2 };
+        let c2 = (1.0 - mu) / r1.powi(3) + mu / r2.powi(3);
+        let lambda = (0.5 * (2.0 - c2 + (9.0 * c2 * c2 - 8.0 * c2).sqrt())).sqrt();
+        let k = (lambda * lambda + 1.0 + 2.0 * c2) / (2.0 * lambda);
+        Ok(Collinear { l, x, gamma, c2, lambda, k })
     }
-    let axn = ax2.sqrt();
-    let nu = 1.0 + s1 * ax2 + s2 * azn * azn;
-    let dm = if north { 1.0 } else { -1.0 };
-    // tau1 = 0: sin terms vanish.
-    let x = a21 * ax2 + a22 * azn * azn - axn
-        + (a23 * ax2 - a24 * azn * azn)
-        + (a31 * ax2 * axn - a32 * axn * azn * azn);
-    let z =
-        dm * azn + dm * d21 * axn * azn * (1.0 - 3.0) + dm * (d32 * azn * ax2 - d31 * azn.powi(3));
-    let ydot = lam
-        * nu
-        * (k * axn
-            + 2.0 * (b21 * ax2 - b22 * azn * azn)
-            + 3.0 * (b31 * ax2 * axn - b32 * axn * azn * azn));
-    let xl = model.collinear_point(l)?.x;
-    let state = Vec6::new(xl + g * x, 0.0, g * z, 0.0, g * ydot, 0.0);
-    Ok((state, 2.0 * std::f64::consts::PI / (lam * nu)))
+
+    /// The scale of the unknowns at `u`: gamma for positions, gamma or |ydot0| (whichever is
+    /// larger: the crossing speed grows without bound as a family nears a primary) for the
+    /// velocity, the linear half period for T/2.
+    pub(super) fn scale(&self, u: &Unknowns) -> Unknowns {
+        Unknowns::new(self.gamma, self.gamma, self.gamma.max(u[2].abs()), PI / self.lambda)
+    }
+
+    /// The side of the point facing P2 along x (+1 for L1 and L3, -1 for L2).
+    pub(super) fn toward_p2(l: usize) -> f64 {
+        if l == 2 {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+
+    /// The linear planar Lyapunov orbit with x-amplitude `ax` (LU): the unknowns
+    /// (x0, z0 = 0, ydot0, T/2 = pi / lambda) at the crossing on P2's side.
+    pub(super) fn linear_lyapunov(&self, ax: f64) -> Unknowns {
+        let sgn = Self::toward_p2(self.l);
+        Unknowns::new(self.x + sgn * ax, 0.0, -sgn * self.k * self.lambda * ax, PI / self.lambda)
+    }
+
+    /// The linear vertical oscillation z = az cos(sqrt(c2) t) at the point: the unknowns at
+    /// its z = az crossing (T/2 = pi / sqrt(c2)).
+    pub(super) fn linear_vertical(&self, az: f64) -> Unknowns {
+        Unknowns::new(self.x, az, 0.0, PI / self.c2.sqrt())
+    }
 }
 
-/// Linearised planar Lyapunov orbit about L`l` with x-amplitude `ax` (LU): the state at the
-/// crossing nearer P2 and the period 2 pi / lambda.
-pub(super) fn linear_lyapunov(model: &Cr3bp, l: usize, ax: f64) -> Result<(Vec6, f64)> {
-    let g = gamma(model, l)?;
-    let mu = model.mu;
-    let c2 = match l {
-        1 => (mu + (1.0 - mu) * g.powi(3) / (1.0 - g).powi(3)) / g.powi(3),
-        _ => (mu + (1.0 - mu) * g.powi(3) / (1.0 + g).powi(3)) / g.powi(3),
-    };
-    let lam = (0.5 * (2.0 - c2 + (9.0 * c2 * c2 - 8.0 * c2).sqrt())).sqrt();
-    let k = (lam * lam + 1.0 + 2.0 * c2) / (2.0 * lam);
-    let xl = model.collinear_point(l)?.x;
-    let sgn = if l == 1 { 1.0 } else { -1.0 };
-    Ok((
-        Vec6::new(xl + sgn * ax, 0.0, 0.0, 0.0, -sgn * k * ax * lam, 0.0),
-        2.0 * std::f64::consts::PI / lam,
-    ))
+/// The DRO seed: a circular retrograde orbit about P2 of radius d = 0.1 (mu / 3)^(1/3) (a tenth
+/// of the Hill radius, where P1's pull is a small perturbation), as (x0, ydot0) at its crossing
+/// between L1 and P2; ydot0 = sqrt(mu / d) + d adds the frame's rotation to the inertial speed.
+pub(super) fn dro_seed(mu: f64) -> (f64, f64) {
+    let d = 0.1 * (mu / 3.0).cbrt();
+    (1.0 - mu - d, (mu / d).sqrt() + d)
 }
