@@ -656,7 +656,8 @@ fn assemble(
         return Err(Error::invalid(
             "family",
             format!(
-                "{label} of {} has {} converged member(s), fewer than 2: it ended because it {end}",
+                "{label} of {} has {} converged member(s), fewer than 2 (the continuation \
+                 ended: {end})",
                 model.system.name,
                 members.len()
             ),
