@@ -5,6 +5,7 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use relmo::astro::dynamics::cr3bp::Cr3bpModel;
 use relmo::astro::integrate::Options;
 use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
 use relmo::astro::monodromy::monodromy;
@@ -59,11 +60,21 @@ fn periodic(c: &mut Criterion) {
             FloquetModes::new(black_box(&nrho), &FloquetOptions::default()).expect("decomposes")
         })
     });
+    // Issue 12: the Earth-Moon L2 halo family from its bifurcation (root-finding on the planar
+    // Lyapunov family included) through the NRHO range to the lunar surface, target < 1 s on
+    // one core; and the Sun-Earth L1 family to the Earth's surface for the small-mu case.
     let mut group = c.benchmark_group("family");
     group.sample_size(10);
-    group.bench_function("L2 northern halo family (bifurcation to NRHO, ~210 members)", |b| {
+    group.bench_function("Earth-Moon L2 halo family, bifurcation to the lunar surface", |b| {
         b.iter(|| {
             Family::halo(em, 2, Branch::North, &FamilyOptions::default(), |_, _| {})
+                .expect("builds")
+        })
+    });
+    let se = Cr3bpModel::by_name("sun-earth").expect("known system");
+    group.bench_function("Sun-Earth L1 halo family, bifurcation to the Earth's surface", |b| {
+        b.iter(|| {
+            Family::halo(se, 1, Branch::North, &FamilyOptions::default(), |_, _| {})
                 .expect("builds")
         })
     });
