@@ -8,6 +8,7 @@ mod cli;
 mod control;
 mod core_bindings;
 mod cr3bp_core;
+mod cr3bp_families;
 mod cr3bp_floquet;
 mod floquet_configurations;
 mod floquet_orbits;

@@ -6,6 +6,7 @@
 //! honest corrections (held quantity, no planar answer to a spatial guess, inside-primary
 //! warnings, degenerate orbits refused) and perilune-dense sampling.
 
+use crate::common::{dros, earth_moon, l2_north_halos};
 use relmo::astro::constants::{cr3bp_system, CR3BP_SYSTEMS};
 use relmo::astro::dynamics::cr3bp::Cr3bpModel;
 use relmo::astro::integrate::{propagate, propagate_stm, Options};
@@ -30,8 +31,14 @@ enum Kind {
     Dro,
 }
 
-/// A family built with the default options, once per test binary (northern halos).
+/// A family built with the default options, once per test binary (northern halos); the
+/// Earth-Moon L2 halos and DROs are the shared fixtures.
 fn family(system: &str, kind: Kind) -> Family {
+    match (system, kind) {
+        ("earth-moon", Kind::Halo(2)) => return l2_north_halos().clone(),
+        ("earth-moon", Kind::Dro) => return dros().clone(),
+        _ => {}
+    }
     static CACHE: OnceLock<Mutex<HashMap<(String, Kind), Family>>> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
     let key = (system.to_string(), kind);
@@ -502,7 +509,7 @@ fn stability_indices_follow_their_pair_along_the_family() {
 // Honest orbits
 
 fn em() -> Cr3bpModel {
-    model("earth-moon")
+    earth_moon()
 }
 
 #[test]
