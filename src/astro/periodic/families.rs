@@ -289,6 +289,28 @@ pub enum FamilyEnd {
     MemberLimit(usize),
 }
 
+impl std::fmt::Display for FamilyStart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FamilyStart::Bifurcation { from, period, jacobi, index } => write!(
+                f,
+                "bifurcation from the {} family at T = {period:.6} TU, C = {jacobi:.9} \
+                 (crossing index {index:.9})",
+                from.name()
+            ),
+            FamilyStart::LibrationPoint { amplitude } => {
+                write!(f, "libration point linearisation (first amplitude {amplitude:.3e} LU)")
+            }
+            FamilyStart::RetrogradeSeed { radius, surface: false } => {
+                write!(f, "retrograde orbit of radius {radius:.3e} LU about P2")
+            }
+            FamilyStart::RetrogradeSeed { radius, surface: true } => {
+                write!(f, "the orbit grazing the surface of P2 (seeded at radius {radius:.3e} LU)")
+            }
+        }
+    }
+}
+
 impl std::fmt::Display for FamilyEnd {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

@@ -394,6 +394,23 @@ impl PeriodicOrbit {
         hold: Hold,
         opts: &CorrectorOptions,
     ) -> Result<Self> {
+        Self::correct_to(model, state, period, hold, None, opts)
+    }
+
+    /// [`PeriodicOrbit::correct`] with the held quantity at `value` instead of the guess's
+    /// (period in TU, x0 and z0 in LU): e.g. the orbit of Jacobi constant 3.05 from a guess of
+    /// another.
+    pub fn correct_to(
+        model: Cr3bpModel,
+        state: &Vec6,
+        period: f64,
+        hold: Hold,
+        value: Option<f64>,
+        opts: &CorrectorOptions,
+    ) -> Result<Self> {
+        if let Some(v) = value.filter(|v| !v.is_finite()) {
+            return Err(Error::invalid("held value", format!("{v} must be finite")));
+        }
         if let Some(i) = state.iter().position(|v| !v.is_finite()) {
             return Err(Error::invalid(
                 "periodic-orbit guess",
@@ -431,7 +448,8 @@ impl PeriodicOrbit {
                 ));
             }
         }
-        let planar = state[2] == 0.0;
+        let z_held = if hold == Hold::Z0 { value.unwrap_or(state[2]) } else { state[2] };
+        let planar = z_held == 0.0;
         if planar && hold == Hold::Z0 {
             return Err(Error::invalid(
                 "hold",
@@ -440,12 +458,22 @@ impl PeriodicOrbit {
             ));
         }
         let constraint = match hold {
-            Hold::Period => Constraint::Period(period),
-            Hold::Jacobi => Constraint::Jacobi(model.dynamics.jacobi(state)),
-            Hold::X0 => Constraint::X0(state[0]),
-            Hold::Z0 => Constraint::Z0(state[2]),
+            Hold::Period => Constraint::Period(value.unwrap_or(period)),
+            Hold::Jacobi => Constraint::Jacobi(value.unwrap_or(model.dynamics.jacobi(state))),
+            Hold::X0 => Constraint::X0(value.unwrap_or(state[0])),
+            Hold::Z0 => Constraint::Z0(value.unwrap_or(state[2])),
         };
-        let u = corrector::Unknowns::new(state[0], state[2], state[4], 0.5 * period);
+        // The guess starts on the held value (the other unknowns follow in the Newton steps).
+        let (x0, z0, t) = match (hold, value) {
+            (Hold::X0, Some(v)) => (v, state[2], period),
+            (Hold::Z0, Some(v)) => (state[0], v, period),
+            (Hold::Period, Some(v)) => (state[0], state[2], v),
+            _ => (state[0], state[2], period),
+        };
+        if hold == Hold::Period && !(t.is_finite() && t > 0.0) {
+            return Err(Error::invalid("period", format!("T = {t} TU must be positive")));
+        }
+        let u = corrector::Unknowns::new(x0, z0, state[4], 0.5 * t);
         let c = corrector::correct(&model.dynamics, u, planar, &constraint, opts)?;
         let o = Self::from_correction(
             model,
@@ -455,14 +483,14 @@ impl PeriodicOrbit {
             &opts.integration,
         )?;
         let zmax = o.extents.max.z.abs().max(o.extents.min.z.abs());
-        if !planar && zmax < 1e-4 * state[2].abs() {
+        if !planar && zmax < 1e-4 * z_held.abs() {
             return Err(Error::invalid(
                 "periodic-orbit correction",
                 format!(
                     "the spatial guess (z0 = {:.6e} LU = {:.1} km) converged onto a planar orbit \
                      (max |z| = {:.1e} km, T = {:.6} TU): hold z0 to keep it out of the plane",
-                    state[2],
-                    model.lu_to_km(state[2]),
+                    z_held,
+                    model.lu_to_km(z_held),
                     model.lu_to_km(zmax),
                     o.period
                 ),
