@@ -28,7 +28,13 @@ pub fn family(f: &Family, opts: &FamilyFigure) -> Grid {
     let days = f.model.tu() / DAY;
     let title = match &opts.title {
         Some(t) => t.clone(),
-        None => format!("{} {} family ({} members)", f.kind.name(), f.label(), f.members.len()),
+        None => format!(
+            "{} {} {} family ({} members)",
+            f.model.system.name,
+            f.family.name(),
+            f.label(),
+            f.members.len()
+        ),
     };
     let per: Vec<f64> = f.members.iter().map(|m| m.period * days).collect();
     let cj: Vec<f64> = f.members.iter().map(|m| m.jacobi).collect();

@@ -1,5 +1,6 @@
-//! One period of a periodic orbit in the rotating frame (LU), with P2 (the Moon), the libration
-//! points L1, L2 and the epoch state: B&S Fig. 14, 17; E&B Fig. 5, 9, 11.
+//! One period of a periodic orbit in the rotating frame (LU), with P2 (named by the system:
+//! the Moon, the Earth, Europa...), the libration points L1, L2 and the epoch state: B&S
+//! Fig. 14, 17; E&B Fig. 5, 9, 11.
 
 use crate::astro::periodic::PeriodicOrbit;
 use crate::astro::Result;
@@ -23,7 +24,7 @@ pub struct OrbitFigure {
     pub points: usize,
     /// Title (default: the orbit's name and period).
     pub title: Option<String>,
-    /// Mark P2.
+    /// Mark P2 (with its name).
     pub moon: bool,
     /// Mark L1 and L2.
     pub lpoints: bool,
@@ -47,18 +48,23 @@ impl Default for OrbitFigure {
     }
 }
 
-/// How an orbit is named in titles and summaries: its kind, with the branch of a 3D orbit
-/// ("halo (north)").
+/// How an orbit is named in titles and summaries: what was found ("halo L2 north", "dro",
+/// "custom (south)"), see [`PeriodicOrbit::label`].
 pub fn name(o: &PeriodicOrbit) -> String {
-    if o.planar {
-        o.kind.name().to_string()
-    } else {
-        format!("{} ({})", o.kind.name(), if o.state0[2] >= 0.0 { "north" } else { "south" })
+    o.label()
+}
+
+/// A body's name as a label: "moon" -> "Moon"; "P2" for a custom system stays.
+pub fn body_label(name: &str) -> String {
+    let mut c = name.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
     }
 }
 
-fn moon<const D: usize>(m: Markers<D>) -> Markers<D> {
-    m.label("Moon").shape(MarkerShape::Dot).color(Color::GRAY).size(7)
+fn moon<const D: usize>(m: Markers<D>, name: &str) -> Markers<D> {
+    m.label(body_label(name)).shape(MarkerShape::Dot).color(Color::GRAY).size(7)
 }
 
 fn epoch<const D: usize>(m: Markers<D>) -> Markers<D> {
@@ -69,9 +75,10 @@ fn epoch<const D: usize>(m: Markers<D>) -> Markers<D> {
 pub fn orbit(o: &PeriodicOrbit, opts: &OrbitFigure) -> Result<Figure> {
     let title = match &opts.title {
         Some(t) => t.clone(),
-        None => format!("{}, T = {:.4} d", name(o), o.period_days()),
+        None => format!("{} {}, T = {:.4} d", o.model.system.name, name(o), o.period_days()),
     };
     let states = o.trajectory(opts.points)?;
+    let p2_name = o.model.system.primaries[1];
     let p2 = o.model.dynamics.primary2();
     let p2 = [p2.x, p2.y, p2.z];
     let lps: Vec<[f64; 3]> = [1usize, 2]
@@ -88,7 +95,7 @@ pub fn orbit(o: &PeriodicOrbit, opts: &OrbitFigure) -> Result<Figure> {
                 .equal_aspect(true)
                 .series(Series::new(path).label("orbit").color(Color::cycle(0)));
             if opts.moon {
-                fig = fig.markers(moon(Markers::new([p2])));
+                fig = fig.markers(moon(Markers::new([p2]), p2_name));
             }
             if opts.lpoints {
                 fig = fig.markers(Markers::new(lps).label("L1, L2").shape(MarkerShape::Cross));
@@ -109,7 +116,7 @@ pub fn orbit(o: &PeriodicOrbit, opts: &OrbitFigure) -> Result<Figure> {
                 .equal_aspect(true)
                 .series(Series::new(path.map(pt)).label("orbit").color(Color::cycle(0)));
             if opts.moon {
-                fig = fig.markers(moon(Markers::new([pt(p2)])));
+                fig = fig.markers(moon(Markers::new([pt(p2)]), p2_name));
             }
             if opts.lpoints {
                 let l = Markers::new(lps.into_iter().map(pt));

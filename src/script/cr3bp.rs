@@ -15,7 +15,9 @@ use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::rc::Rc;
 
 const CUSTOM_DOC: &str = "A custom CR3BP system: \
-    `cr3bp(#{ mu: 0.0121505856, lu: 384400.0, tu: 375190.25 })` (lu in km, tu in s).";
+    `cr3bp(#{ mu: 0.0121505856, lu: 384400.0, tu: 375190.25, r1: 6378.1, r2: 1737.4 })` \
+    (0 < mu <= 0.5; lu in km, tu in s; r1, r2: radii of P1 and P2 in km for the collision \
+    checks of orbits and families, optional, 0 = unknown).";
 
 /// Register `cr3bp(...)` and the `Cr3bp` type.
 pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
@@ -29,12 +31,34 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         Cr3bpModel::by_name(name).script()
     });
     reg!(engine, "cr3bp", ["options: map", "Cr3bp"], CUSTOM_DOC, |opts: Map| {
-        let o = Options::new(&opts, &["mu", "lu", "tu"])?;
-        Cr3bpModel::custom(o.number("mu")?, o.number("lu")?, o.number("tu")?).script()
+        let o = Options::new(&opts, &["mu", "lu", "tu", "r1", "r2"])?;
+        let radii = [o.number_or("r1", 0.0)?, o.number_or("r2", 0.0)?];
+        Cr3bpModel::custom_with_radii(o.number("mu")?, o.number("lu")?, o.number("tu")?, radii)
+            .script()
     });
     getter!(engine, "Cr3bp", "name", "string", "The system's name.", |s: &mut Cr3bpModel| {
         Ok(s.system.name.to_string())
     });
+    getter!(
+        engine,
+        "Cr3bp",
+        "primaries",
+        "array",
+        "Names of P1 and P2 (\"earth\", \"moon\"; \"P1\", \"P2\" for a custom system).",
+        |s: &mut Cr3bpModel| {
+            Ok(s.system.primaries.iter().map(|n| Dynamic::from(n.to_string())).collect::<Array>())
+        }
+    );
+    getter!(
+        engine,
+        "Cr3bp",
+        "radii",
+        "array",
+        "Radii of P1 and P2, km (0 where unknown: no collision check).",
+        |s: &mut Cr3bpModel| {
+            Ok(s.system.radii.iter().map(|r| Dynamic::from_float(*r)).collect::<Array>())
+        }
+    );
     getter!(engine, "Cr3bp", "mu", "float", "Mass ratio m2 / (m1 + m2).", |s: &mut Cr3bpModel| {
         Ok(s.mu())
     });
