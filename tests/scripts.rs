@@ -102,6 +102,7 @@ script_tests! {
     eb_ex2_dro_deployment: "elliott_bosanac/ex2_dro_deployment.rhai";
     eb_fig05_08_nrho_natural_motion: "elliott_bosanac/fig05_08_nrho_natural_motion.rhai";
     families_earth_moon_l2_halo: "families/earth_moon_l2_halo.rhai";
+    families_all_systems: "families/all_systems.rhai";
 }
 
 fn rhai_files(dir: &Path, out: &mut Vec<PathBuf>) {
