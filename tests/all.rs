@@ -7,6 +7,7 @@ mod bad_input;
 mod cli;
 mod control;
 mod core_bindings;
+mod cr3bp_bindings;
 mod cr3bp_core;
 mod cr3bp_families;
 mod cr3bp_floquet;

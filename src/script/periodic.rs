@@ -162,9 +162,10 @@ fn family_request(o: &Options, kind: FamilyKind) -> RhaiResult<FamilyRequest> {
         options.continuation.max_members = n;
     }
     if let Some(m) = o.number_opt("surface_margin")? {
-        if !(0.0..=10.0).contains(&m) {
+        // Negative margins continue a family into a body (the members then carry warnings).
+        if !(m > -1.0 && m <= 10.0) {
             return Err(runtime_error(format!(
-                "option `surface_margin` = {m} must be in 0..=10 (a fraction of the radius)"
+                "option `surface_margin` = {m} must be in (-1, 10] (a fraction of the radius)"
             )));
         }
         options.surface_margin = m;
