@@ -198,7 +198,7 @@ const PICK_KEYS: [&str; 3] = ["near", "near_tu", "index"];
 const SELECT_DOC: &str = "Selection keys (one of): period (s, e.g. days(9.5)), period_tu, \
 jacobi, amplitude (km: max |z| of halo and vertical orbits, max |y| of planar ones), \
 amplitude_lu, x_extent / y_extent / z_extent (km, max - min along the axis), x0, z0 (LU, \
-epoch state), perilune (km, closest approach to P2), stability (a stability index, with \
+epoch state), perilune (km, closest approach to P2), stability (a stability index in the family's continuity order, as in Family.stability, with \
 stability_index 1 or 2), frequency (rad/TU, with frequency_index 1..). A value met by \
 several members is refused with the list of matches unless near (a period in s, or a map \
 with one selection key, e.g. near: #{ jacobi: 3.05 }) or index (0-based, in continuation \
