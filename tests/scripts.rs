@@ -103,6 +103,7 @@ script_tests! {
     eb_fig05_08_nrho_natural_motion: "elliott_bosanac/fig05_08_nrho_natural_motion.rhai";
     families_earth_moon_l2_halo: "families/earth_moon_l2_halo.rhai";
     families_all_systems: "families/all_systems.rhai";
+    families_nrho_9_2_modes: "families/nrho_9_2_modes.rhai";
 }
 
 fn rhai_files(dir: &Path, out: &mut Vec<PathBuf>) {
