@@ -199,8 +199,9 @@ mod tests {
         assert_eq!(check(), Ok(()));
 
         let timed = Budget { timeout: Some(Duration::from_millis(20)), ..Budget::default() };
-        let _on = install(&timed);
+        // The clock starts at install: read the start before it.
         let start = Instant::now();
+        let _on = install(&timed);
         while check().is_ok() {
             assert!(start.elapsed() < Duration::from_secs(5));
         }
