@@ -393,21 +393,16 @@ fn v2_without_the_svd_on_the_dro_where_it_was_missed() {
     // nalgebra 0.35's SVD recomposes M - I of the 7.81 d Earth-Moon DRO to 2e-3
     // (dimforge/nalgebra#1172): the former truncated-SVD v2 missed (M - I) v2 = T v1 by
     // 2.8e-5 here. The bordered solve meets it to the monodromy's accuracy.
-    use relmo::astro::monodromy::NumericalChief;
-    use relmo::astro::periodic::families::{Family, FamilyOptions};
+    use relmo::astro::periodic::families::{Family, FamilyOptions, Selector};
     let em = Cr3bpModel::by_name("earth-moon").unwrap();
     let fam = Family::dro(em, &FamilyOptions::default(), |_, _| {}).unwrap();
     let t = em.days_to_tu(7.8131);
-    let mb = fam
-        .members
-        .iter()
-        .min_by(|a, b| (a.period - t).abs().total_cmp(&(b.period - t).abs()))
-        .unwrap();
-    assert!((em.tu_to_days(mb.period) - 7.8131).abs() < 0.05, "{}", em.tu_to_days(mb.period));
-    let chief = NumericalChief { model: em.dynamics, x0: mb.state0, t0: 0.0, period: mb.period };
-    let m = FloquetModes::new(&chief, &FloquetOptions::default()).unwrap();
+    // The member re-corrected at exactly this period.
+    let orbit = fam.select(&Selector::Period(t), None).unwrap();
+    assert!((orbit.period - t).abs() < 1e-9, "{}", em.tu_to_days(orbit.period));
+    let m = FloquetModes::new(&orbit, &FloquetOptions::default()).unwrap();
     assert!(m.v2_residual < 1e-10, "{:e}", m.v2_residual);
     // psi_2(T) = M psi_2(0) to the same level.
-    let e = (m.psi(mb.period).unwrap().column(1) - m.monodromy() * m.basis.column(1)).norm();
+    let e = (m.psi(orbit.period).unwrap().column(1) - m.monodromy() * m.basis.column(1)).norm();
     assert!(e < 1e-10, "{e:e}");
 }
