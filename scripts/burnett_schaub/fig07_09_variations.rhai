@@ -7,7 +7,7 @@
 // orbit along-track and leaves the x extent unchanged; re-scaling keeps norm(c).
 
 let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25.0), raan: 0.0, argp: deg(270.001), f: deg(90.0) });
-let modes = chief.modes();
+let modes = chief.modes("spherical");
 let c = modes.constants(chief.deputy(#{ da: 0.0, de: 0.0002, di: deg(0.02), draan: 0.0, dargp: 0.0, df: deg(0.003) }));
 let original = modes.trajectory(c, #{ points: 300 });
 

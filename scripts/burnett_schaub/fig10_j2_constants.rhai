@@ -15,14 +15,14 @@
 
 let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: deg(270.001), f: deg(90), j2: true });
 let x0 = chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) });
-let run = |model, j2| chief.osculating(x0, #{ model: model, j2: j2, orbits: 3, points: 1500 });
+let run = |model, j2| chief.osculating(x0, #{ model: model, j2: j2, orbits: 3, points: 1500, modes: "spherical" });
 
 let lin = run.call("linear", true);       // Eq. 30
 let stm = run.call("stm", true);          // linear STM about the J2 chief, mapped to c
 let truth = run.call("truth", true);      // nonlinear J2 truth
 let kepler_truth = run.call("truth", false);
 let first = run.call("first_order", true);
-let reinit = chief.osculating(x0, #{ orbits: 3, points: 1500, reinit_every: 1 });
+let reinit = chief.osculating(x0, #{ orbits: 3, points: 1500, reinit_every: 1, modes: "spherical" });
 print(lin);
 
 // Range of each constant per orbit.

@@ -14,7 +14,7 @@
 // as the state term (the cost breakdown is printed).
 
 let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25.0), raan: 0.0, argp: deg(270.001), f: deg(90.0) });
-let modes = chief.modes();
+let modes = chief.modes("spherical");
 let c0 = modes.constants(chief.deputy(#{ da: 0.0, de: 0.0002, di: deg(0.02), draan: 0.0, dargp: 0.0, df: deg(0.003) }));
 let cr = [0.0, 0.0, 0.0, 0.0, 3.61, 0.0];
 let T = chief.period;

@@ -10,7 +10,7 @@
 
 let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25.0), raan: 0.0, argp: deg(270.001), f: deg(90.0) });
 let delta = #{ da: 0.0, de: 0.0002, di: deg(0.02), draan: 0.0, dargp: 0.0, df: deg(0.003) };
-let modes = chief.modes();
+let modes = chief.modes("spherical");
 let x0 = chief.deputy(delta);
 let c = modes.constants(x0);
 print(`deputy x0 = ${x0}`);

@@ -16,6 +16,7 @@ use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::cw::CwModes;
 use crate::astro::modes::kepler::{nearby_chief, SphericalModes};
+use crate::astro::modes::roe::RoeModes;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::Result;
 use rhai::{Dynamic, Engine, Map};
@@ -37,12 +38,14 @@ fn delta_from(map: &Map) -> RhaiResult<DeltaElements> {
 /// Largest eccentricity the CW modes accept (their error is O(e)).
 pub const CW_MAX_ECCENTRICITY: f64 = 1e-3;
 
-/// The mode families a Keplerian chief offers.
-pub const MODE_FAMILIES: [&str; 3] = ["spherical", "cartesian", "cw"];
+/// The mode families a Keplerian chief offers; the first is the default (why:
+/// [`crate::astro::modes::roe`]).
+pub const MODE_FAMILIES: [&str; 4] = ["roe", "spherical", "cartesian", "cw"];
 
-/// Build the modes of a chief: `kind` one of [`MODE_FAMILIES`] (or "auto": CW for e = 0, else
-/// spherical), normalised by Eq. 26 unless `normalize` is false; `epsilon` replaces a singular
-/// chief by the paper's nearby chief ([`nearby_chief`]).
+/// Build the modes of a chief: `kind` one of [`MODE_FAMILIES`] ("auto" is the default, "roe"),
+/// normalised by Eq. 26 unless `normalize` is false; `epsilon` replaces a singular chief by the
+/// paper's nearby chief ([`nearby_chief`]). The result carries its conditioning figures and
+/// warns when its constants can cancel for this chief.
 pub fn chief_modes(
     chief: &KeplerChief,
     kind: &str,
@@ -54,18 +57,24 @@ pub fn chief_modes(
     if let Some(eps) = epsilon {
         el = nearby_chief(&el, eps).script()?;
     }
-    let kind = match kind {
-        "auto" if el.e == 0.0 => "cw",
-        "auto" => "spherical",
-        k => k,
-    };
+    let kind = if kind == "auto" { MODE_FAMILIES[0] } else { kind };
     let (inner, what): (Result<Rc<dyn FundamentalSolutions>>, &str) = match kind {
+        "roe" => {
+            let m = RoeModes::new(&el, mu, 0.0).script()?;
+            let inner: Result<Rc<dyn FundamentalSolutions>> = if normalize {
+                m.normalized().map(|n| Rc::new(n) as Rc<dyn FundamentalSolutions>)
+            } else {
+                Ok(Rc::new(m))
+            };
+            (inner, "relative-orbit-element (ROE) modes")
+        }
         "spherical" => {
             if el.e == 0.0 {
                 return Err(runtime_error(
                     "modes(\"spherical\"): the chief is circular (e = 0), where the spherical \
-                     modes are singular (B&S Eq. 23 needs e sin f0 != 0); use modes(\"cw\"), or \
-                     modes(\"spherical\", #{ epsilon: 1e-6 }) for a nearby eccentric chief",
+                     modes are singular (B&S Eq. 23 needs e sin f0 != 0); use modes(\"roe\") or \
+                     modes(\"cw\"), or modes(\"spherical\", #{ epsilon: 1e-6 }) for a nearby \
+                     eccentric chief",
                 ));
             }
             let m = SphericalModes::new(&el, mu, 0.0).script()?;
@@ -79,8 +88,8 @@ pub fn chief_modes(
             if el.e > CW_MAX_ECCENTRICITY {
                 return Err(runtime_error(format!(
                     "modes(\"cw\"): the CW modes need a circular chief \
-                     (e <= {CW_MAX_ECCENTRICITY}), got e = {}; use modes(\"spherical\") or \
-                     modes(\"cartesian\")",
+                     (e <= {CW_MAX_ECCENTRICITY}), got e = {}; use modes(\"roe\"), \
+                     modes(\"spherical\") or modes(\"cartesian\")",
                     el.e
                 )));
             }
@@ -99,7 +108,8 @@ pub fn chief_modes(
         if normalize { ", normalised (Eq. 26)" } else { ", unnormalised" },
         if el != chief.elements { ", nearby chief (epsilon)" } else { "" }
     );
-    Ok(Modes::new(inner.script()?, label, ("km", "s"), normalize))
+    let better = if kind == "roe" { "cartesian" } else { "roe" };
+    Modes::new(inner.script()?, label, ("km", "s"), normalize).about_kepler(chief, better).script()
 }
 
 fn wrap<F: FundamentalSolutions + 'static>(
@@ -270,16 +280,19 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         engine,
         "modes",
         ["chief: Kepler", "Modes"],
-        "The chief's modes, normalised (B&S Eq. 26): spherical Keplerian modes (Eq. 17-25), or \
-        CW modes (Eq. 15) for e = 0.",
+        "The chief's modes, normalised (B&S Eq. 26): the relative-orbit-element (ROE) modes, \
+        well conditioned for every e in [0, 1) and every epoch, the CW modes' span at e = 0 \
+        (the paper's are one option away: modes(\"spherical\"), \"cartesian\", \"cw\"). \
+        `cond`, `cond_scaled` and `cancellation` report the conditioning.",
         |c: &mut KeplerChief| chief_modes(c, "auto", true, None)
     );
     reg!(
         engine,
         "modes",
         ["chief: Kepler", "kind: string", "Modes"],
-        "The chief's modes of one family: \"spherical\" (B&S Eq. 17-25), \"cartesian\" (Fig. 5) \
-        or \"cw\" (Eq. 15), normalised (Eq. 26).",
+        "The chief's modes of one family: \"roe\" (the default: relative orbit elements da, \
+        dlambda, dex, dey, dix, diy), \"spherical\" (B&S Eq. 17-25), \"cartesian\" (Fig. 5) or \
+        \"cw\" (Eq. 15), normalised (Eq. 26).",
         |c: &mut KeplerChief, kind: &str| chief_modes(c, kind, true, None)
     );
     reg!(

@@ -9,6 +9,7 @@ use super::finite::{finite_components, time, MAX_PERIODS};
 use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::kepler::chief::KeplerChief;
+use crate::astro::modes::conditioning::{Conditioning, CANCELLATION_WARNING};
 use crate::astro::modes::sweep::{sample_times, sweep};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::periodic::PeriodicOrbit;
@@ -31,18 +32,34 @@ pub struct Modes {
     /// Whether the modes are normalised (B&S Eq. 26): dimensionless columns, constants in
     /// the length unit.
     pub normalised: bool,
-    /// The motion the modes describe relative motion about, when recorded: plans made with
-    /// the modes are applied about it and nothing else.
-    pub origin: Option<Origin>,
+    /// The chief the modes were built for (plans refuse to fly about another one).
+    pub built_for: Option<BuiltFor>,
+    /// cond(Psi(t0)), unit-free cond and cancellation factor, where computed.
+    pub conditioning: Option<Conditioning>,
+    /// Warnings raised when the modes were built (printed once then).
+    pub warnings: Vec<String>,
 }
 
-/// What a set of modes belongs to: the chief whose relative motion they describe.
+/// The chief a set of modes (and every plan made with them) belongs to.
 #[derive(Debug, Clone)]
-pub enum Origin {
-    /// A Keplerian (or J2) chief, as the script built it (before any `epsilon` nearby chief).
+pub enum BuiltFor {
+    /// A Keplerian chief: its elements at the epoch, body and epoch (its gravity may differ:
+    /// a two-body plan may be flown in J2).
     Kepler(KeplerChief),
     /// A CR3BP periodic orbit; its system is `orbit.model`.
     Orbit(Rc<PeriodicOrbit>),
+}
+
+impl BuiltFor {
+    /// Whether `chief` is the chief these modes were built for (same elements, body, epoch).
+    pub fn is_kepler(&self, chief: &KeplerChief) -> bool {
+        match self {
+            BuiltFor::Kepler(c) => {
+                c.elements == chief.elements && c.body.mu == chief.body.mu && c.t0 == chief.t0
+            }
+            BuiltFor::Orbit(_) => false,
+        }
+    }
 }
 
 impl Modes {
@@ -53,12 +70,44 @@ impl Modes {
         (length_unit, time_unit): (&'static str, &'static str),
         normalised: bool,
     ) -> Self {
-        Modes { inner, label: label.into(), length_unit, time_unit, normalised, origin: None }
+        Modes {
+            inner,
+            label: label.into(),
+            length_unit,
+            time_unit,
+            normalised,
+            built_for: None,
+            conditioning: None,
+            warnings: Vec::new(),
+        }
     }
 
-    /// The modes of `origin`.
-    pub fn with_origin(mut self, origin: Origin) -> Self {
-        self.origin = Some(origin);
+    /// The modes of `chief`, with their conditioning figures; a basis whose constants can
+    /// cancel by more than [`CANCELLATION_WARNING`] for this chief warns (on stderr, once, and
+    /// in `warnings`) naming `better`, the family to use instead.
+    pub fn about_kepler(mut self, chief: &KeplerChief, better: &str) -> crate::astro::Result<Self> {
+        let cond = Conditioning::of(self.inner.as_ref())?;
+        if cond.ill_suited() {
+            let w = format!(
+                "{}: modal constants can cancel by a factor {} for this chief (more than \
+                 {CANCELLATION_WARNING}; cond(Psi(t0)) = {}, unit-free {}); use \
+                 modes(\"{better}\")",
+                self.label,
+                fmt_num(cond.cancellation),
+                fmt_num(cond.cond),
+                fmt_num(cond.cond_scaled)
+            );
+            eprintln!("warning: {w}");
+            self.warnings.push(w);
+        }
+        self.conditioning = Some(cond);
+        self.built_for = Some(BuiltFor::Kepler(*chief));
+        Ok(self)
+    }
+
+    /// The modes of the CR3BP periodic `orbit` (plans made with them fly about it only).
+    pub fn about_orbit(mut self, orbit: Rc<PeriodicOrbit>) -> Self {
+        self.built_for = Some(BuiltFor::Orbit(orbit));
         self
     }
 
@@ -344,6 +393,43 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Frequencies of the oscillatory modes (rad per time unit).",
         |m: &mut Modes| {
             Ok(m.inner.frequencies().into_iter().map(Dynamic::from_float).collect::<Array>())
+        }
+    );
+    let figure =
+        |m: &Modes, f: fn(&Conditioning) -> f64| m.conditioning.as_ref().map_or(f64::NAN, f);
+    getter!(
+        engine,
+        "Modes",
+        "cond",
+        "float",
+        "cond(Psi(t0)) (2-norm, the modes' own units; NaN where not computed).",
+        |m: &mut Modes| { Ok(figure(m, |c| c.cond)) }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "cond_scaled",
+        "float",
+        "cond(Psi(t0)) with the velocity rows times 1/n: unit-free.",
+        |m: &mut Modes| { Ok(figure(m, |c| c.cond_scaled)) }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "cancellation",
+        "float",
+        "Cancellation factor: largest |c| over the rms size of the relative orbit it describes \
+        (warned above 100).",
+        |m: &mut Modes| { Ok(figure(m, |c| c.cancellation)) }
+    );
+    getter!(
+        engine,
+        "Modes",
+        "warnings",
+        "array",
+        "Warnings raised when the modes were built (an ill-suited basis).",
+        |m: &mut Modes| {
+            Ok(m.warnings.iter().map(|w| Dynamic::from(w.clone())).collect::<Array>())
         }
     );
     reg!(engine, to_string, ["modes: Modes", "string"], "Readable summary.", |m: &mut Modes| {

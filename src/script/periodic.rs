@@ -10,7 +10,7 @@
 use super::convert::{Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::finite::{finite_state, time};
-use super::modes::{Modes, Origin};
+use super::modes::Modes;
 use super::options::{count, Options, POINTS};
 use super::session::Session;
 use crate::astro::constants::DAY;
@@ -436,7 +436,7 @@ fn modes_of(orbit: &Orbit, opts: &Map) -> RhaiResult<Modes> {
     } else {
         Modes::new(Rc::new(fm), base, ("LU", "TU"), false)
     };
-    Ok(modes.with_origin(Origin::Orbit(orbit.0.clone())))
+    Ok(modes.about_orbit(orbit.0.clone()))
 }
 
 /// The primaries' period in TU: the time scale of a CR3BP system ([`time`]'s period for

@@ -5,7 +5,8 @@
 //! The history is built from the `Kepler` chief rather than from a `Modes` value: the
 //! variation of parameters needs the chief the modes were built about (for A*(t), the true
 //! J2 chief and the re-initialisations), and `chief.osculating` builds the modes itself
-//! (`modes: "spherical"` or `"cartesian"`, normalised by Eq. 26 unless `normalize: false`), so
+//! (`modes: "roe"` (default), `"spherical"`, `"cartesian"` or `"cw"`, normalised by Eq. 26
+//! unless `normalize: false`), so
 //! modes and chief cannot disagree. The constants are those of `chief.modes(kind)`.
 
 use super::checks::fmt_num;
@@ -20,9 +21,11 @@ use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::kepler::chief::KeplerChief;
 use crate::astro::kepler::Elements;
 use crate::astro::modes::cartesian::CartesianModes;
+use crate::astro::modes::cw::CwModes;
 use crate::astro::modes::kepler::SphericalModes;
 use crate::astro::modes::osculating::history::{self as core_history, history, HistorySpec};
 use crate::astro::modes::osculating::Model;
+use crate::astro::modes::roe::RoeModes;
 use crate::astro::modes::{FundamentalSolutions, Normalized};
 use crate::astro::{Result, Vec6};
 use crate::export;
@@ -61,29 +64,53 @@ impl fmt::Display for ConstantsHistory {
 const OSCULATING_KEYS: &[&str] =
     &["model", "j2", "orbits", "points", "modes", "normalize", "reinit", "reinit_every", "tol"];
 
-/// Build the reference modes of a segment (the `modes` option).
+/// The reference-mode families of `osculating` (the first is the default, as for
+/// `chief.modes()`).
+pub const OSCULATING_MODES: [&str; 4] = ["roe", "spherical", "cartesian", "cw"];
+
+/// Build the reference modes of a segment (the `modes` option). The CW modes solve the
+/// Keplerian plant A* only about a circular chief, so they are refused for e > 0 and with
+/// re-initialisations (the osculating true chief of a J2 run is eccentric); the ROE modes are
+/// the CW span at e = 0 and exact for any osculating e.
 fn factory(
     kind: &str,
     normalize: bool,
     mu: f64,
+    chief: &Elements,
+    reinit: bool,
 ) -> RhaiResult<impl Fn(&Elements, f64) -> Result<Box<dyn FundamentalSolutions>>> {
-    let spherical = match kind {
-        "spherical" => true,
-        "cartesian" => false,
-        other => {
-            return Err(runtime_error(format!(
-                "modes \"{other}\" not available (known: spherical, cartesian; the CW modes \
-                 solve only the circular plant, which a J2 chief leaves at once)"
-            )))
-        }
-    };
+    if !OSCULATING_MODES.contains(&kind) {
+        return Err(runtime_error(format!(
+            "modes \"{kind}\" not available (known: {})",
+            OSCULATING_MODES.join(", ")
+        )));
+    }
+    if kind == "cw" && (chief.e != 0.0 || reinit) {
+        return Err(runtime_error(format!(
+            "modes \"cw\" solve the two-body plant only about a circular chief without \
+             re-initialisation (here e = {}{}); use modes: \"roe\" (the CW span at e = 0, exact \
+             for any osculating e)",
+            chief.e,
+            if reinit { ", with re-initialisations" } else { "" }
+        )));
+    }
+    let kind = kind.to_string();
     Ok(move |el: &Elements, t0: f64| -> Result<Box<dyn FundamentalSolutions>> {
-        Ok(match (spherical, normalize) {
-            (true, true) => Box::new(Normalized::new(SphericalModes::new(el, mu, t0)?)?),
-            (true, false) => Box::new(SphericalModes::new(el, mu, t0)?),
-            (false, true) => Box::new(Normalized::new(CartesianModes::new(el, mu, t0)?)?),
-            (false, false) => Box::new(CartesianModes::new(el, mu, t0)?),
-        })
+        fn boxed<F: FundamentalSolutions + 'static>(
+            m: F,
+            normalize: bool,
+        ) -> Result<Box<dyn FundamentalSolutions>> {
+            Ok(if normalize { Box::new(Normalized::new(m)?) } else { Box::new(m) })
+        }
+        match kind.as_str() {
+            "roe" => {
+                let m = RoeModes::new(el, mu, t0)?;
+                Ok(if normalize { Box::new(m.normalized()?) } else { Box::new(m) })
+            }
+            "spherical" => boxed(SphericalModes::new(el, mu, t0)?, normalize),
+            "cartesian" => boxed(CartesianModes::new(el, mu, t0)?, normalize),
+            _ => boxed(CwModes::new(el.mean_motion(mu), t0)?, normalize),
+        }
     })
 }
 
@@ -132,7 +159,9 @@ fn osculating(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Consta
             k += 1.0;
         }
     }
-    let make = factory(&o.string_or("modes", "spherical")?, o.bool_or("normalize", true)?, mu)?;
+    let kind = o.string_or("modes", OSCULATING_MODES[0])?;
+    let normalize = o.bool_or("normalize", true)?;
+    let make = factory(&kind, normalize, mu, &chief.elements, !reinit.is_empty())?;
     let spec =
         HistorySpec { model, t_end, points, reinit, opts: IntegrationOptions::with_tol(tol, tol) };
     let mut h = history(&gravity, &chief.elements, 0.0, &x0, &make, &spec).script()?;
@@ -157,8 +186,8 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         \"first_order\" (Eq. 50),\n\
           \"stm\" (linear STM about the true chief, mapped), \"truth\" (chief and deputy \
         propagated, c = Psi^-1 x);\n\
-          orbits (1; unperturbed periods), points (400), modes (\"spherical\" or \
-        \"cartesian\"), normalize (true, Eq. 26),\n\
+          orbits (1; unperturbed periods), points (400), modes (\"roe\" default, \"spherical\", \
+        \"cartesian\", or \"cw\" for a circular chief), normalize (true, Eq. 26),\n\
           reinit: [t, ...] or reinit_every: k orbits (new modes from the osculating true chief, \
         c mapped across), tol (1e-12; truth 1e-13).",
         |c: &mut KeplerChief, x0: Dynamic, options: Map| osculating(c, &x0, &options)

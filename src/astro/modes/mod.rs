@@ -17,6 +17,8 @@
 //! | `cw.rs` | CW modes of a circular chief (Eq. 14-16) |
 //! | `kepler.rs` | the analytic Keplerian linear motion and the spherical modes (Eq. 17-25, errata) |
 //! | `cartesian.rs` | the Cartesian Keplerian Jordan basis (Fig. 5; derivation in its doc) |
+//! | `roe.rs` | relative-orbit-element modes: the default of every Keplerian chief (why: its doc) |
+//! | `conditioning.rs` | cond(Psi(t0)), unit-free cond and the cancellation factor every `modes()` reports |
 //! | `floquet.rs` | numerical Floquet modes of a CR3BP periodic orbit (Eq. 35-46) |
 //! | `sweep.rs` | design sweeps with re-scaling and the t0 / T/2 markers (Fig. 7-9) |
 //! | [`osculating`] | modal constants as osculating states: variation of parameters (J2), first-order expansion (Sec. II.B, III.A, IV.B) |
@@ -26,10 +28,12 @@ use crate::astro::{Error, Mat6, Result, Vec6};
 use nalgebra::SMatrix;
 
 pub mod cartesian;
+pub mod conditioning;
 pub mod cw;
 pub mod floquet;
 pub mod kepler;
 pub mod osculating;
+pub mod roe;
 pub mod sweep;
 
 /// What a mode does over time.
