@@ -22,6 +22,7 @@ mod kepler_modes;
 mod no_silent_nan;
 mod plot;
 mod prelude;
+mod roe_modes;
 mod script_basics;
 mod script_layer;
 mod scripts;
