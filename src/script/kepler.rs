@@ -2,7 +2,7 @@
 //! exact deputies from element differences, and the LVLH linear STM.
 
 use super::checks::fmt_num;
-use super::convert::{finite, Matrix, Vector};
+use super::convert::{finite, floats, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
 use super::options::Options;
@@ -117,6 +117,41 @@ fn wrap<F: FundamentalSolutions + 'static>(
     normalize: bool,
 ) -> Result<Rc<dyn FundamentalSolutions>> {
     Ok(if normalize { Rc::new(Normalized::new(m)?) } else { Rc::new(m) })
+}
+
+/// Option keys of `propagate`.
+const PROPAGATE_KEYS: [&str; 3] = ["from", "to", "points"];
+
+/// Sample counts of `propagate`: each sample holds a state and a 6x6 STM.
+pub const PROPAGATE_POINTS: std::ops::RangeInclusive<usize> = 2..=100_000;
+
+const PROPAGATE_DOC: &str = "Nonlinear relative motion of a deputy from its LVLH state x0 \
+    [km, km/s] at `from` (default the epoch, 0 s) to `to` (s), in the chief's gravity (two-body \
+    or J2): chief and deputy propagated (DOP853, 1e-13), sampled at `points` (400) evenly \
+    spaced times. Returns #{ t, states (array of Vec), stm (array of Mat: the linear LVLH STM \
+    Phi(t, from) about the true chief), last (the final state), x, y, z, xdot, ydot, zdot \
+    (columns for plot) }.";
+
+fn propagate_span(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Map> {
+    let o = Options::new(map, &PROPAGATE_KEYS)?;
+    let from = o.number_or("from", 0.0)?;
+    let to = number(o.require("to", "(the end time in s, e.g. to: 10 * chief.period)")?, "to")?;
+    let points = o.count("points", 400, PROPAGATE_POINTS)?;
+    let x0 = super::modes::six(x0, "x0")?;
+    let motion = chief.relative_motion(&x0, from, to, points).script()?;
+    let mut m = Map::new();
+    m.insert("t".into(), floats(motion.times.iter().copied()).into());
+    let states: rhai::Array =
+        motion.states.iter().map(|x| Dynamic::from(Vector::from(x))).collect();
+    m.insert("states".into(), states.into());
+    let stm: rhai::Array = motion.stm.iter().map(|p| Dynamic::from(Matrix::from(p))).collect();
+    m.insert("stm".into(), stm.into());
+    let last = motion.states.last().copied().unwrap_or(x0);
+    m.insert("last".into(), Dynamic::from(Vector::from(&last)));
+    for (k, name) in ["x", "y", "z", "xdot", "ydot", "zdot"].iter().enumerate() {
+        m.insert((*name).into(), floats(motion.states.iter().map(|s| s[k])).into());
+    }
+    Ok(m)
 }
 
 fn modes_with(chief: &KeplerChief, kind: &str, map: &Map) -> RhaiResult<Modes> {
@@ -259,6 +294,31 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
                 .and_then(|truth| truth.relative_at(t))
                 .script()
                 .map(Vector::from)
+        }
+    );
+    reg!(
+        engine,
+        "propagate",
+        ["chief: Kepler", "x0: Vec", "options: map", "map"],
+        PROPAGATE_DOC,
+        |c: &mut KeplerChief, x0: Dynamic, options: Map| propagate_span(c, &x0, &options)
+    );
+    reg!(
+        engine,
+        "propagate",
+        ["chief: Kepler", "x0: Vec", "t: float", "map"],
+        "Nonlinear relative motion of a deputy from its LVLH state x0 at the epoch to time t \
+        (s), in the chief's gravity: #{ t, state (Vec, LVLH at t), stm (Mat, the linear STM \
+        Phi(t, 0)) } (the sampled form: propagate(chief, x0, #{ from, to, points })).",
+        |c: &mut KeplerChief, x0: Dynamic, t: Dynamic| {
+            let t = finite(&t, "t")?;
+            let x0 = super::modes::six(&x0, "x0")?;
+            let motion = c.relative_motion(&x0, 0.0, t, 2).script()?;
+            let mut m = Map::new();
+            m.insert("t".into(), Dynamic::from_float(t));
+            m.insert("state".into(), Dynamic::from(Vector::from(&motion.states[1])));
+            m.insert("stm".into(), Dynamic::from(Matrix::from(&motion.stm[1])));
+            Ok(m)
         }
     );
     reg!(

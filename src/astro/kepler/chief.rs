@@ -9,7 +9,7 @@
 
 use crate::astro::constants::Body;
 use crate::astro::dynamics::gravity::Gravity;
-use crate::astro::dynamics::relative::TRUTH_TOLERANCE;
+use crate::astro::dynamics::relative::{propagate_lvlh_stm, LvlhTruth, TRUTH_TOLERANCE};
 use crate::astro::error::require_finite;
 use crate::astro::integrate::{propagate, Options};
 use crate::astro::kepler::{eccentric_to_true, mean_to_eccentric, Elements};
@@ -30,6 +30,18 @@ pub struct KeplerChief {
     p: f64,
     h: f64,
     m0: f64,
+}
+
+/// The nonlinear relative motion of one deputy about a chief, sampled
+/// ([`KeplerChief::relative_motion`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RelativeMotion {
+    /// Sample times, s.
+    pub times: Vec<f64>,
+    /// The deputy's LVLH state (km, km/s; velocity seen in the frame) at each time.
+    pub states: Vec<Vec6>,
+    /// The LVLH linear state transition matrix Phi(t, from) about the true chief at each time.
+    pub stm: Vec<Mat6>,
 }
 
 /// The chief's two-body kinematics at one time.
@@ -202,6 +214,42 @@ impl KeplerChief {
                 Ok(*propagate(j2, self.t0, x0, t, &opts)?.final_state())
             }
         }
+    }
+}
+
+impl KeplerChief {
+    /// The nonlinear motion of a deputy with LVLH state `x0` at `from`, in the chief's gravity
+    /// (two-body or J2): chief and deputy propagated by the one truth ([`LvlhTruth`], at
+    /// [`TRUTH_TOLERANCE`]), sampled at `points` times evenly spaced on [from, to] (both ends
+    /// included), with the linear LVLH STM about the same true chief alongside.
+    pub fn relative_motion(
+        &self,
+        x0: &Vec6,
+        from: f64,
+        to: f64,
+        points: usize,
+    ) -> Result<RelativeMotion> {
+        require_finite("start time", from)?;
+        require_finite("end time", to)?;
+        for k in 0..6 {
+            require_finite("relative state", x0[k])?;
+        }
+        if to == from || points < 2 {
+            return Err(Error::invalid(
+                "propagation span",
+                format!("from = {from} s to = {to} s with {points} points: needs to != from and at least 2 points"),
+            ));
+        }
+        let opts = Options::with_tol(TRUTH_TOLERANCE, TRUTH_TOLERANCE);
+        let chief0 = self.state_at(from)?;
+        let truth = LvlhTruth::new(self.gravity, chief0, from, to, opts)?.with_deputy_lvlh(x0)?;
+        let stm = propagate_lvlh_stm(&self.gravity, from, &chief0, to, &opts)?;
+        let times: Vec<f64> = (0..points)
+            .map(|k| if k + 1 == points { to } else { from + (to - from) * k as f64 / (points - 1) as f64 })
+            .collect();
+        let states = times.iter().map(|&t| truth.relative_at(t)).collect::<Result<Vec<_>>>()?;
+        let stm = times.iter().map(|&t| stm.stm_at(t)).collect::<Result<Vec<_>>>()?;
+        Ok(RelativeMotion { times, states, stm })
     }
 }
 
