@@ -104,6 +104,9 @@ script_tests! {
     families_earth_moon_l2_halo: "families/earth_moon_l2_halo.rhai";
     families_all_systems: "families/all_systems.rhai";
     families_nrho_9_2_modes: "families/nrho_9_2_modes.rhai";
+    kepler_leo_formation: "kepler/leo_formation.rhai";
+    kepler_sso_j2_day: "kepler/sso_j2_day.rhai";
+    kepler_heo_reconfiguration: "kepler/heo_reconfiguration.rhai";
 }
 
 fn rhai_files(dir: &Path, out: &mut Vec<PathBuf>) {
