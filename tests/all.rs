@@ -17,6 +17,7 @@ mod fuzz;
 mod geometric_elements;
 mod integrate;
 mod j2_constants;
+mod kepler_chiefs;
 mod kepler_core;
 mod kepler_modes;
 mod no_silent_nan;

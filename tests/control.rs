@@ -314,10 +314,14 @@ fn plan_history_and_exports() {
     assert!((plan.constants_at(1e9) - c1).norm() < 1e-9 * (c1 - c0).norm());
     let b = control_matrix(&cw, first).unwrap();
     assert!((b * plan.burns[0].dv - plan.burns[0].dc).norm() < 1e-15);
-    let csv = relmo::export::plan_csv(plan);
-    assert_eq!(csv.lines().count(), plan.count() + 1);
-    let json = relmo::export::plan_json(plan);
+    let units = relmo::export::Units::KEPLER;
+    let csv = relmo::export::plan_csv(plan, &units);
+    assert_eq!(csv.lines().count(), plan.count() + 2);
+    assert!(csv.starts_with("# units: t s, dv km/s"), "{csv}");
+    let json = relmo::export::plan_json(plan, &units);
     assert_eq!(json["count"], plan.count());
+    assert_eq!(json["units"]["dv"], "km/s");
+    assert!(plan.table("s", "km/s").to_string().contains("|dv| [km/s]"));
     assert!(plan.to_string().contains("ManeuverPlan"));
 }
 

@@ -231,11 +231,12 @@ mod bindings {
     #[test]
     fn osculating_history_from_a_script() {
         let corr =
-            eval("chief.osculating(x0, #{ orbits: 3, points: 300 }).correlation(4, 5)").unwrap();
+            eval("chief.osculating(x0, #{ orbits: 3, points: 300, modes: \"spherical\" }).correlation(4, 5)").unwrap();
         assert!(corr.parse::<f64>().unwrap() < -0.95, "{corr}");
         let csv = eval("chief.osculating(x0, #{ points: 3 }).to_csv()").unwrap();
         assert!(csv.contains("t,c1,c2,c3,c4,c5,c6,x,y,z,xdot,ydot,zdot,segment"), "{csv}");
-        assert_eq!(csv.lines().count(), 5, "{csv}");
+        assert_eq!(csv.lines().count(), 6, "{csv}");
+        assert!(csv.contains("# units: t s, c1..c6 km"), "{csv}");
         let n = eval(
             "let h = chief.osculating(x0, #{ reinit_every: 0.5, points: 11 }); h.reinit.len()",
         );
@@ -249,7 +250,11 @@ mod bindings {
         let e = eval("chief.osculating(x0, #{ model: \"exact\" })").unwrap_err();
         assert!(e.contains("unknown model \"exact\"") && e.contains("truth"), "{e}");
         let e = eval("chief.osculating(x0, #{ modes: \"cw\" })").unwrap_err();
-        assert!(e.contains("spherical, cartesian"), "{e}");
+        assert!(e.contains("modes: \"roe\""), "{e}");
+        // The option the message suggests then works.
+        assert!(eval("chief.osculating(x0, #{ modes: \"roe\" })").is_ok());
+        let e = eval("chief.osculating(x0, #{ modes: \"sph\" })").unwrap_err();
+        assert!(e.contains("known: roe, spherical, cartesian, cw"), "{e}");
         let e = eval("chief.osculating(x0, #{ reinit: [1e9] })").unwrap_err();
         assert!(e.contains("re-initialisation time"), "{e}");
         let e = eval("chief.osculating(x0).write_csv(\"../x.csv\")").unwrap_err();

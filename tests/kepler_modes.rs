@@ -356,9 +356,9 @@ fn script_error(code: &str) -> relmo::script::ScriptError {
 fn bad_modes_input_gives_positioned_actionable_errors() {
     let cases = [
         // e sin f0 = 0: names the fix (move the epoch, epsilon, cartesian).
-        ("let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), f: 0 });\nc.modes()", "epsilon"),
+        ("let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), f: 0 });\nc.modes(\"spherical\")", "epsilon"),
         ("let c = kepler(#{ a: 8600, e: 0.0, i: deg(25) });\nc.modes(\"spherical\")", "modes(\"cw\")"),
-        ("let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), f: 1 });\nc.modes(\"sph\")", "known: spherical, cartesian, cw"),
+        ("let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), f: 1 });\nc.modes(\"sph\")", "known: roe, spherical, cartesian, cw"),
         ("let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), f: 1 });\nc.modes(\"cw\")", "circular chief"),
         ("let c = kepler(#{ a: 8600, e: 0.2, i: deg(25), f: 1 });\nc.modes(\"spherical\", #{ eps: 1 })", "unknown option `eps`"),
     ];

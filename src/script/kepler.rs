@@ -12,7 +12,7 @@ use crate::astro::dynamics::relative::propagate_lvlh_stm;
 use crate::astro::elements::oe_diff::{self, deputy_lvlh_at_epoch, DeltaElements};
 use crate::astro::integrate::Options as IntegrationOptions;
 use crate::astro::kepler::chief::KeplerChief;
-use crate::astro::kepler::Elements;
+use crate::astro::kepler::{Elements, Epoch};
 use crate::astro::modes::cartesian::CartesianModes;
 use crate::astro::modes::cw::CwModes;
 use crate::astro::modes::kepler::{nearby_chief, SphericalModes};
@@ -119,6 +119,61 @@ fn wrap<F: FundamentalSolutions + 'static>(
     Ok(if normalize { Rc::new(Normalized::new(m)?) } else { Rc::new(m) })
 }
 
+/// The epoch keys of `kepler(#{...})` (at most one).
+const EPOCH_KEYS: [&str; 5] = ["f", "m", "E", "ecc_anomaly", "tp"];
+
+/// `kepler(#{...})`.
+fn chief_of(map: &Map) -> RhaiResult<KeplerChief> {
+    let mut keys = vec!["a", "e", "i", "raan", "argp", "body", "j2"];
+    keys.extend_from_slice(&EPOCH_KEYS);
+    let o = Options::new(map, &keys)?;
+    let name = o.string_or("body", "earth")?;
+    let body = constants::body(&name).ok_or_else(|| {
+        let known: Vec<&str> = constants::BODIES.iter().map(|b| b.name).collect();
+        runtime_error(format!("unknown body \"{name}\" (known: {})", known.join(", ")))
+    })?;
+    let given: Vec<&str> = EPOCH_KEYS.iter().copied().filter(|k| o.has(k)).collect();
+    if given.len() > 1 {
+        return Err(runtime_error(format!(
+            "the epoch is given twice ({}): give exactly one of f (true anomaly), m (mean), E or \
+             ecc_anomaly (eccentric), tp (s since periapsis)",
+            given.join(", ")
+        )));
+    }
+    let (a, e) = (o.number("a")?, o.number("e")?);
+    let epoch = match given.first().copied() {
+        None => Epoch::True(0.0),
+        Some("f") => Epoch::True(o.number("f")?),
+        Some("m") => Epoch::Mean(o.number("m")?),
+        Some("tp") => Epoch::SincePeriapsis(o.number("tp")?),
+        Some(k) => Epoch::Eccentric(o.number(k)?),
+    };
+    // Elements::new validates a and e first, so a bad orbit is reported as such.
+    let f0 = Elements::new(a, e, o.number("i")?, 0.0, 0.0, 0.0)
+        .and_then(|_| epoch.true_anomaly(a, e, body.mu))
+        .script()?;
+    let elements = Elements::new(
+        a,
+        e,
+        o.number("i")?,
+        o.number_or("raan", 0.0)?,
+        o.number_or("argp", 0.0)?,
+        f0,
+    )
+    .script()?;
+    let periapsis = a * (1.0 - e);
+    if periapsis < body.radius {
+        eprintln!(
+            "warning: kepler: periapsis radius a (1 - e) = {} km is below the radius of {} ({} \
+             km): the chief would hit the body",
+            fmt_num(periapsis),
+            body.name,
+            fmt_num(body.radius)
+        );
+    }
+    KeplerChief::of_body(&elements, body, o.bool_or("j2", false)?).script()
+}
+
 /// Option keys of `propagate`.
 const PROPAGATE_KEYS: [&str; 3] = ["from", "to", "points"];
 
@@ -135,7 +190,7 @@ const PROPAGATE_DOC: &str = "Nonlinear relative motion of a deputy from its LVLH
 fn propagate_span(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Map> {
     let o = Options::new(map, &PROPAGATE_KEYS)?;
     let from = o.number_or("from", 0.0)?;
-    let to = number(o.require("to", "(the end time in s, e.g. to: 10 * chief.period)")?, "to")?;
+    let to = finite(o.require("to", "(the end time in s, e.g. to: 10 * chief.period)")?, "to")?;
     let points = o.count("points", 400, PROPAGATE_POINTS)?;
     let x0 = super::modes::six(x0, "x0")?;
     let motion = chief.relative_motion(&x0, from, to, points).script()?;
@@ -168,25 +223,10 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         ["elements: map", "Kepler"],
         "A chief orbit from elements: `kepler(#{ a: 8600.0, e: 0.2, i: deg(25), raan: 0, argp: \
         deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \
-        \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion.",
-        |map: Map| {
-            let o = Options::new(&map, &["a", "e", "i", "raan", "argp", "f", "body", "j2"])?;
-            let name = o.string_or("body", "earth")?;
-            let body = constants::body(&name).ok_or_else(|| {
-                let known: Vec<&str> = constants::BODIES.iter().map(|b| b.name).collect();
-                runtime_error(format!("unknown body \"{name}\" (known: {})", known.join(", ")))
-            })?;
-            let elements = Elements::new(
-                o.number("a")?,
-                o.number("e")?,
-                o.number("i")?,
-                o.number_or("raan", 0.0)?,
-                o.number_or("argp", 0.0)?,
-                o.number_or("f", 0.0)?,
-            )
-            .script()?;
-            KeplerChief::of_body(&elements, body, o.bool_or("j2", false)?).script()
-        }
+        \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion. The epoch is given by \
+        exactly one of `f` (true anomaly), `m` (mean), `E` or `ecc_anomaly` (eccentric) or `tp` \
+        (s since periapsis); default f = 0. A periapsis below the body's radius is warned.",
+        |map: Map| chief_of(&map)
     );
     getter!(
         engine,

@@ -2,10 +2,11 @@
 //! `modes.two_burn_scan(...)` and the `ManeuverPlan` type (B&S Section III.B); the LQR of
 //! Section III.C is [`super::lqr`]. The numerics are [`crate::astro::control`].
 
+use super::checks::fmt_num;
 use super::convert::{finite, floats, vector, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::finite::finite_components;
-use super::modes::{six, Modes};
+use super::modes::{six, BuiltFor, Modes};
 use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::control::grid;
@@ -14,9 +15,10 @@ use crate::astro::control::plan::{self, Applied, Cr3bpFrame, Cr3bpNonlinear};
 use crate::astro::control::two_burn::{two_burn, two_burn_scan, PairCost, TwoBurn};
 use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::dynamics::relative::{LvlhTruth, TRUTH_TOLERANCE as TRUTH_TOL};
-use crate::astro::integrate::Options as IntegrationOptions;
+use crate::astro::integrate::{propagate, Options as IntegrationOptions};
 use crate::astro::kepler::chief::KeplerChief;
-use crate::export;
+use crate::astro::Vec6;
+use crate::export::{self, Units};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
 use std::rc::Rc;
@@ -65,9 +67,92 @@ impl ManeuverPlan {
     }
 }
 
+impl ManeuverPlan {
+    /// The units of the plan's modes (km, s, km/s or LU, TU, LU/TU).
+    pub fn units(&self) -> Units {
+        Units::of_length(self.modes.length_unit)
+    }
+
+    /// Refuse to fly this plan about the Keplerian `chief` unless its modes were built for it.
+    fn require_kepler(&self, chief: &KeplerChief) -> RhaiResult<()> {
+        match &self.modes.built_for {
+            Some(b) if b.is_kepler(chief) => Ok(()),
+            Some(BuiltFor::Kepler(mine)) => Err(runtime_error(format!(
+                "this plan was made with the modes of another chief ({}); the given chief is \
+                 {}: plan again with `chief.modes()` of the chief you fly",
+                chief_line(mine),
+                chief_line(chief)
+            ))),
+            Some(BuiltFor::Orbit(_)) | None => Err(runtime_error(format!(
+                "this plan was made with {} ({}), not about a Keplerian chief: apply it with \
+                 apply(plan, system, target, #{{...}})",
+                self.modes.label, self.modes.length_unit
+            ))),
+        }
+    }
+
+    /// Refuse to fly this plan in the CR3BP `system` about `target` unless the plan's modes
+    /// are CR3BP modes whose period the target's orbit has in this system (the one-period
+    /// closure of the target within [`TARGET_CLOSURE`] of its state's size).
+    fn require_cr3bp(&self, system: &Cr3bpModel, target: &Vec6) -> RhaiResult<()> {
+        if matches!(self.modes.built_for, Some(BuiltFor::Kepler(_)))
+            || self.modes.length_unit != "LU"
+        {
+            return Err(runtime_error(format!(
+                "this plan was made with {} about a Keplerian chief: apply it with \
+                 apply(plan, chief, #{{...}})",
+                self.modes.label
+            )));
+        }
+        if let Some(BuiltFor::Orbit(orbit)) = &self.modes.built_for {
+            if orbit.model.mu() != system.mu() {
+                return Err(runtime_error(format!(
+                    "this plan was made about an orbit of the {} system (mu = {}); it cannot \
+                     be flown in the {} system (mu = {})",
+                    orbit.model.system.name,
+                    fmt_num(orbit.model.mu()),
+                    system.system.name,
+                    fmt_num(system.mu())
+                )));
+            }
+        }
+        let period = self.modes.inner.period();
+        let opts = IntegrationOptions::default();
+        let end = propagate(system, 0.0, *target, period, &opts).script()?;
+        let closure = (end.final_state() - target).norm() / target.norm().max(1e-300);
+        if !(closure <= TARGET_CLOSURE) {
+            return Err(runtime_error(format!(
+                "the target does not close after the plan's period T = {} TU in the {} system \
+                 (relative closure {closure:.1e} > {TARGET_CLOSURE:e}): this plan was made for \
+                 another orbit or system",
+                fmt_num(period),
+                system.system.name
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Largest relative one-period closure of the target state of a CR3BP `apply`: periodic
+/// orbits close to ~1e-10 (the corrector's tolerance times the largest Floquet multiplier);
+/// another orbit or system misses by orders of magnitude more.
+pub const TARGET_CLOSURE: f64 = 1e-6;
+
+fn chief_line(c: &KeplerChief) -> String {
+    format!(
+        "a = {} km, e = {}, i = {} deg, f0 = {} deg about {}",
+        fmt_num(c.elements.a),
+        fmt_num(c.elements.e),
+        fmt_num(c.elements.i.to_degrees()),
+        fmt_num(c.elements.f.to_degrees()),
+        c.body.name
+    )
+}
+
 impl fmt::Display for ManeuverPlan {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.plan())?;
+        let u = self.units();
+        write!(f, "{}", self.plan().table(u.time, u.speed))?;
         match &self.solution {
             Solution::Impulsive(c) => write!(
                 f,
@@ -311,6 +396,20 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
     plan_getter!("total_dv", "float", "Sum of the burn magnitudes (km/s, or LU/TU).", |p| {
         Ok(p.plan().total_dv())
     });
+    plan_getter!(
+        "total_dv_mps",
+        "float",
+        "Sum of the burn magnitudes in m/s (Keplerian plans; a CR3BP plan needs its system: \
+        total_dv_mps(plan, system)).",
+        |p| {
+            if p.units() != Units::KEPLER {
+                return Err(runtime_error(
+                    "a CR3BP plan's dv is in LU/TU: use total_dv_mps(plan, system)",
+                ));
+            }
+            Ok(p.plan().total_dv() * 1000.0)
+        }
+    );
     plan_getter!("count", "int", "Number of burns.", |p| Ok(p.plan().count() as INT));
     plan_getter!(
         "warnings",
@@ -432,6 +531,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         ["plan: ManeuverPlan", "chief: Kepler", "options: Map", "map"],
         APPLY_KEPLER_DOC,
         |p: &mut ManeuverPlan, chief: KeplerChief, map: Map| {
+            p.require_kepler(&chief)?;
             let (from, to, times) = apply_span(p, &map, &[])?;
             let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
             let x0 = chief.state_at(from).script()?;
@@ -458,6 +558,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
                 }
             };
             let target0 = six(&target, "target")?;
+            p.require_cr3bp(&system, &target0)?;
             let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
             let model =
                 Cr3bpNonlinear::new(system.mu(), target0, from, to, frame, opts).script()?;
@@ -467,12 +568,25 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
     );
     reg!(
         engine,
+        "total_dv_mps",
+        ["plan: ManeuverPlan", "system: Cr3bp", "float"],
+        "Sum of the burn magnitudes in m/s of a CR3BP plan (LU/TU times the system's velocity \
+        unit).",
+        |p: &mut ManeuverPlan, system: Cr3bpModel| {
+            if p.units() != Units::CR3BP {
+                return Err(runtime_error("a Keplerian plan is in km/s: use plan.total_dv_mps"));
+            }
+            Ok(p.plan().total_dv() * system.vu() * 1000.0)
+        }
+    );
+    reg!(
+        engine,
         "to_csv",
         ["plan: ManeuverPlan", "file: string", "string"],
         TO_CSV_DOC,
         session,
         |p: &mut ManeuverPlan, file: &str| {
-            session.write_output(file, "csv", export::plan_csv(p.plan()).as_bytes())
+            session.write_output(file, "csv", export::plan_csv(p.plan(), &p.units()).as_bytes())
         }
     );
     reg!(
@@ -482,7 +596,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         TO_JSON_DOC,
         session,
         |p: &mut ManeuverPlan, file: &str| {
-            let mut json = export::plan_json(p.plan());
+            let mut json = export::plan_json(p.plan(), &p.units());
             if let Solution::Impulsive(c) = &p.solution {
                 let active: Vec<f64> = c.active.iter().map(|&j| c.times[j]).collect();
                 json["certificate"] = serde_json::json!({

@@ -195,19 +195,53 @@ impl ManeuverPlan {
 }
 
 impl fmt::Display for ManeuverPlan {
-    /// A table: burn, t, dv components, |dv|; then the total and the warnings.
+    /// A table: burn, t, dv components, |dv|; then the total and the warnings (no units: see
+    /// [`ManeuverPlan::table`]).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.write_table(f, None)
+    }
+}
+
+/// A plan printed with its units ([`ManeuverPlan::table`]).
+pub struct PlanTable<'a> {
+    plan: &'a ManeuverPlan,
+    units: (&'a str, &'a str),
+}
+
+impl fmt::Display for PlanTable<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.plan.write_table(f, Some(self.units))
+    }
+}
+
+impl ManeuverPlan {
+    /// The table of burns with the time and speed units in the header and total
+    /// (`("s", "km/s")`, or `("TU", "LU/TU")` in the CR3BP).
+    pub fn table<'a>(&'a self, time_unit: &'a str, speed_unit: &'a str) -> PlanTable<'a> {
+        PlanTable { plan: self, units: (time_unit, speed_unit) }
+    }
+
+    fn write_table(&self, f: &mut fmt::Formatter<'_>, units: Option<(&str, &str)>) -> fmt::Result {
+        let (tu, vu) = units.map_or((String::new(), String::new()), |(t, v)| {
+            (format!(" [{t}]"), format!(" [{v}]"))
+        });
         writeln!(
             f,
-            "ManeuverPlan: {} burns, total dv {:.6e} ({} frame)",
+            "ManeuverPlan: {} burns, total dv {:.6e}{} ({} frame)",
             self.count(),
             self.total_dv(),
+            units.map_or(String::new(), |(_, v)| format!(" {v}")),
             self.frame
         )?;
         writeln!(
             f,
             "  {:>3} | {:>14} | {:>13} {:>13} {:>13} | {:>12}",
-            "#", "t", "dv_x", "dv_y", "dv_z", "|dv|"
+            "#",
+            format!("t{tu}"),
+            "dv_x",
+            "dv_y",
+            "dv_z",
+            format!("|dv|{vu}")
         )?;
         for (k, b) in self.burns.iter().enumerate() {
             writeln!(

@@ -245,7 +245,13 @@ impl KeplerChief {
         let truth = LvlhTruth::new(self.gravity, chief0, from, to, opts)?.with_deputy_lvlh(x0)?;
         let stm = propagate_lvlh_stm(&self.gravity, from, &chief0, to, &opts)?;
         let times: Vec<f64> = (0..points)
-            .map(|k| if k + 1 == points { to } else { from + (to - from) * k as f64 / (points - 1) as f64 })
+            .map(|k| {
+                if k + 1 == points {
+                    to
+                } else {
+                    from + (to - from) * k as f64 / (points - 1) as f64
+                }
+            })
             .collect();
         let states = times.iter().map(|&t| truth.relative_at(t)).collect::<Result<Vec<_>>>()?;
         let stm = times.iter().map(|&t| stm.stm_at(t)).collect::<Result<Vec<_>>>()?;

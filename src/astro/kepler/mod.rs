@@ -279,6 +279,45 @@ pub fn eccentric_to_true(ecc: f64, e: f64) -> f64 {
     2.0 * ((1.0 + e).sqrt() * s).atan2((1.0 - e).sqrt() * c) + TAU * k
 }
 
+/// Where a chief is at its epoch: by one of the anomalies or the time since periapsis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Epoch {
+    /// True anomaly f, rad.
+    True(f64),
+    /// Mean anomaly M, rad.
+    Mean(f64),
+    /// Eccentric anomaly E, rad.
+    Eccentric(f64),
+    /// Time since the periapsis passage t - tp, s (M = n (t - tp)).
+    SincePeriapsis(f64),
+}
+
+impl Epoch {
+    /// The true anomaly (same revolution count) on an orbit with semi-major axis `a` (km) and
+    /// eccentricity `e` about `mu` (km^3/s^2; used only by [`Epoch::SincePeriapsis`]).
+    pub fn true_anomaly(self, a: f64, e: f64, mu: f64) -> Result<f64> {
+        let value = match self {
+            Epoch::True(f) | Epoch::Mean(f) | Epoch::Eccentric(f) | Epoch::SincePeriapsis(f) => f,
+        };
+        require_finite("epoch", value)?;
+        if !(e >= 0.0 && e < 1.0 && a > 0.0 && mu > 0.0) {
+            return Err(Error::invalid(
+                "epoch",
+                format!("needs an ellipse (a = {a} > 0, 0 <= e = {e} < 1) and mu = {mu} > 0"),
+            ));
+        }
+        Ok(match self {
+            Epoch::True(f) => f,
+            Epoch::Eccentric(ecc) => eccentric_to_true(ecc, e),
+            Epoch::Mean(m) => eccentric_to_true(mean_to_eccentric(m, e)?, e),
+            Epoch::SincePeriapsis(dt) => {
+                let n = (mu / (a * a * a)).sqrt();
+                eccentric_to_true(mean_to_eccentric(n * dt, e)?, e)
+            }
+        })
+    }
+}
+
 /// Kepler's equation M = E - e sin E.
 pub fn eccentric_to_mean(ecc: f64, e: f64) -> f64 {
     ecc - e * ecc.sin()

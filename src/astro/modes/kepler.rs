@@ -101,7 +101,7 @@ impl KeplerRelative {
             return Err(Error::invalid(
                 "eccentricity",
                 format!(
-                    "the eccentric Keplerian modes need e >= {MIN_ECCENTRICITY:e}, got e = {}; use the CW modes (\"cw\") for a circular chief",
+                    "the eccentric Keplerian modes need e >= {MIN_ECCENTRICITY:e}, got e = {}; use the ROE modes (\"roe\", the default) or the CW modes (\"cw\") for a circular chief",
                     el.e
                 ),
             ));
@@ -287,7 +287,7 @@ impl SphericalModes {
             return Err(Error::Singular {
                 what: "spherical Keplerian modes",
                 reason: format!(
-                    "e sin f0 = {esf:.3e} (e = {}, f0 = {} deg): the basis of B&S Eq. 23 loses rank at periapsis and apoapsis. Move the epoch (e.g. f: deg(90)), use the paper's nearby chief (scripts: modes(\"spherical\", #{{ epsilon: 1e-6 }})), or use the \"cartesian\" modes",
+                    "e sin f0 = {esf:.3e} (e = {}, f0 = {} deg): the basis of B&S Eq. 23 loses rank at periapsis and apoapsis. Move the epoch (e.g. f: deg(90)), use the paper's nearby chief (scripts: modes(\"spherical\", #{{ epsilon: 1e-6 }})), or use the \"roe\" (default) or \"cartesian\" modes",
                     el.e,
                     el.f.to_degrees()
                 ),
