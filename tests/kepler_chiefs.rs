@@ -205,11 +205,11 @@ fn plans_know_their_chief_and_their_units() {
 #[test]
 fn the_epoch_is_one_of_the_anomalies_or_the_time_since_periapsis() {
     // The same chief by f, m, E (and ecc_anomaly) and tp: the same true anomaly (1e-12).
-    let (a, e) = (26600.0, 0.7);
+    let (a, e): (f64, f64) = (26600.0, 0.7);
     let f = float(&format!("kepler(#{{ a: {a}, e: {e}, i: 1.1, f: 2.0 }}).f"));
-    let ecc = 2.0 * (((1.0 - e) / (1.0 + e) as f64).sqrt() * (1.0f64).tan()).atan();
+    let ecc = 2.0 * (((1.0 - e) / (1.0 + e)).sqrt() * 1.0f64.tan()).atan();
     let m = ecc - e * ecc.sin();
-    let n = (398600.4418 / (a * a * a) as f64).sqrt();
+    let n = (398600.4418f64 / (a * a * a)).sqrt();
     for key in [
         format!("m: {m}"),
         format!("E: {ecc}"),

@@ -106,7 +106,11 @@ const LQR_DOC: &str = "\
 B&S Eq. 52-55: LQR in c-space tracking the natural reference c_ref from c0 over [from, to].
 Options: `from`, `to` (required), `q`, `s` (number = multiple of I, 6 numbers = diagonal, or a \
 6x6 Mat; default q 0, s 0),
-`r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).";
+`r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).
+Units (J = 1/2 dc(tf)' S dc(tf) + 1/2 int dc' Q dc + u' R u dt is a number; dc in km, u in \
+km/s^2, t in s; LU, TU in the CR3BP): s in 1/km^2, q in 1/(km^2 s), r in s^3/km^2. Only their \
+ratios matter; a large s / r (cheap control, hard terminal constraint) is solved by the \
+inverse Riccati sweep.";
 
 /// Register `lqr` and the `LqrResult` type.
 pub fn register(engine: &mut Engine, _session: &Rc<Session>) {

@@ -120,7 +120,7 @@ impl ManeuverPlan {
         let opts = IntegrationOptions::default();
         let end = propagate(system, 0.0, *target, period, &opts).script()?;
         let closure = (end.final_state() - target).norm() / target.norm().max(1e-300);
-        if !(closure <= TARGET_CLOSURE) {
+        if closure.is_nan() || closure > TARGET_CLOSURE {
             return Err(runtime_error(format!(
                 "the target does not close after the plan's period T = {} TU in the {} system \
                  (relative closure {closure:.1e} > {TARGET_CLOSURE:e}): this plan was made for \

@@ -7,6 +7,23 @@
 //! K' = K B_c R^-1 B_c^T K - Q, K(tf) = S, integrated backward. Eq. 53-55 hold as printed
 //! (the standard Riccati equation -K' = A^T K + K A - K B R^-1 B^T K + Q with A = 0).
 //!
+//! # Units and scaling
+//! J is a number: with dc in km (normalised constants) and u in km/s^2, S is in 1/km^2, Q in
+//! 1/(km^2 s) and R in s^3/km^2 (LU and TU in the CR3BP). Only the ratios of the weights matter
+//! (scaling all three scales J, not the control); the inverse sweep below divides the cost
+//! by |R| so its integration tolerances see O(1) numbers.
+//!
+//! # The sweep
+//! With M = B_c R^-1 B_c^T, the Riccati equation is stiff near tf when |M| |S| (tf - t0) is
+//! large (K falls from S to ~(M (tf - t))^-1 on the time scale 1 / (|M| |S|), which a large
+//! terminal weight or a cheap control makes smaller than the round-off of t: "step size
+//! underflow"). Then, for a positive definite S, the inverse P = K^-1 is integrated instead:
+//! P' = -M + P Q P, P(tf) = S^-1 (no transient), and the closed loop in the costate
+//! w = K dc = P^-1 dc: w' = -Q P w, dc = P w, u = -R^-1 B_c^T w (the sweep method; no gain
+//! K appears, so the closed loop is not stiff either). The choice is [`INVERSE_SWEEP_STIFFNESS`].
+//! A large Q with a cheap control stays stiff in both forms (closed-loop rate sqrt(|M| |Q|)):
+//! such a failure names the Riccati solve, the weights and that rate.
+//!
 //! The optimal cost from (t0, dc0) is 1/2 dc0^T K(t0) dc0; the closed-loop simulation
 //! accumulates the three cost terms separately, and their sum matches that prediction to the
 //! integration tolerance (`tests/control.rs`).
@@ -55,7 +72,18 @@ pub struct LqrSolution {
     pub predicted_cost: f64,
     /// int ||u|| dt: the velocity budget of the continuous control.
     pub delta_v: f64,
-    riccati: Solution<Vec36>,
+    riccati: Riccati,
+    /// The factor K of the unit-scaled weights is multiplied by (|R|).
+    gain_scale: f64,
+    /// The final time tf.
+    tf: f64,
+}
+
+/// The backward Riccati solution: K itself, or its inverse P (module doc).
+#[derive(Debug, Clone)]
+enum Riccati {
+    Gain(Solution<Vec36>),
+    Inverse(Solution<Vec36>),
 }
 
 impl LqrSolution {
@@ -64,11 +92,41 @@ impl LqrSolution {
         self.terminal_cost + self.state_cost + self.control_cost
     }
 
-    /// K(t) of the backward Riccati solution (symmetrised).
+    /// K(t) of the backward Riccati solution (symmetrised), for the caller's weights.
     pub fn gain_at(&self, t: f64) -> Result<Mat6> {
-        let k = Mat6::from_column_slice(self.riccati.state_at(t)?.as_slice());
-        Ok((k + k.transpose()) * 0.5)
+        let k = match &self.riccati {
+            Riccati::Gain(s) => Mat6::from_column_slice(s.state_at(t)?.as_slice()),
+            Riccati::Inverse(s) => crate::astro::linalg::inverse(
+                &Mat6::from_column_slice(s.state_at(self.tf - t)?.as_slice()),
+                "inverse Riccati solution P(t)",
+            )?,
+        };
+        Ok((k + k.transpose()) * (0.5 * self.gain_scale))
     }
+}
+
+/// |M| |S| (tf - t0) above which (for a positive definite S) the inverse Riccati equation is
+/// integrated (module doc); below it the gain sweep runs, and the inverse sweep is tried when
+/// that fails. B&S's tracking example (`lqr_tracking.rhai`) has ~4e6; the gain sweep fails
+/// from ~1e11 (the issue's `r: 1, s: 1e-3` and up).
+pub const INVERSE_SWEEP_STIFFNESS: f64 = 1e8;
+
+/// The weights as a short text for error messages.
+fn describe(w: &LqrWeights) -> String {
+    let range = |m: &[f64]| {
+        let (lo, hi) = m
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
+        format!("{lo:.3e}..{hi:.3e}")
+    };
+    let diag6 = |m: &Mat6| (0..6).map(|i| m[(i, i)]).collect::<Vec<_>>();
+    let diag3 = |m: &Mat3| (0..3).map(|i| m[(i, i)]).collect::<Vec<_>>();
+    format!(
+        "diagonals q {}, r {}, s {}",
+        range(&diag6(&w.q)),
+        range(&diag3(&w.r)),
+        range(&diag6(&w.s))
+    )
 }
 
 fn check_weights(w: &LqrWeights) -> Result<Mat3> {
@@ -95,7 +153,8 @@ fn check_weights(w: &LqrWeights) -> Result<Mat3> {
 }
 
 /// B&S Eq. 52-55: the LQR from c0 to the natural reference c_ref over [t0, tf], the closed loop
-/// sampled on `samples` equally spaced times (at least 2).
+/// sampled on `samples` equally spaced times (at least 2). Weights: units and scaling in the
+/// module doc; a failed solve names the Riccati equation and the weights.
 pub fn lqr<F: FundamentalSolutions + ?Sized>(
     modes: &F,
     c0: &Vec6,
@@ -111,6 +170,66 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
     if samples < 2 {
         return Err(Error::invalid("samples", "need at least 2"));
     }
+    check_weights(weights)?;
+    // |M| |S| (tf - t0), with |M| sampled at a few times.
+    let r_inv = check_weights(weights)?;
+    let mut m_norm: f64 = 0.0;
+    for k in 0..=8 {
+        let b = control_matrix(modes, t0 + (tf - t0) * k as f64 / 8.0)?;
+        m_norm = m_norm.max((b * r_inv * b.transpose()).norm());
+    }
+    let s_eig = weights.s.symmetric_eigen().eigenvalues;
+    let s_definite = s_eig.min() > 1e-12 * s_eig.max();
+    let stiffness = m_norm * weights.s.norm() * (tf - t0);
+    let inverse = s_definite && stiffness > INVERSE_SWEEP_STIFFNESS;
+    // Only the weights' ratios matter: J / |R| has the same optimal control. The inverse
+    // sweep runs on the weights scaled so (O(1) numbers for its tolerances); the gain sweep
+    // on the weights as given (its tolerances scale with them already).
+    let inverse_sweep = || {
+        let scale = weights.r.norm();
+        let scaled =
+            LqrWeights { q: weights.q / scale, r: weights.r / scale, s: weights.s / scale };
+        lqr_inverse(modes, c0, c_ref, t0, tf, &scaled, samples).map(|s| (s, scale))
+    };
+    let run = if inverse {
+        inverse_sweep()
+    } else {
+        match lqr_gain(modes, c0, c_ref, t0, tf, weights, samples) {
+            Ok(sol) => Ok((sol, 1.0)),
+            Err(_) if s_definite => inverse_sweep(),
+            Err(e) => Err(e),
+        }
+    };
+    let (mut sol, scale) = run.map_err(|e| {
+        let rate = (m_norm * weights.q.norm()).sqrt();
+        e.context(format!(
+            "the Riccati solve (B&S Eq. 55) failed for the weights {} (|M| |S| (tf - t0) = \
+             {stiffness:.1e}; closed-loop rate sqrt(|M| |Q|) = {rate:.1e} /time unit over \
+             tf - t0 = {:.3e})",
+            describe(weights),
+            tf - t0
+        ))
+    })?;
+    // Back to the caller's weights: every cost scales with them.
+    sol.k0 *= scale;
+    sol.terminal_cost *= scale;
+    sol.state_cost *= scale;
+    sol.control_cost *= scale;
+    sol.predicted_cost *= scale;
+    sol.gain_scale = scale;
+    Ok(sol)
+}
+
+/// The Riccati equation for K (module doc), with unit-scaled weights.
+fn lqr_gain<F: FundamentalSolutions + ?Sized>(
+    modes: &F,
+    c0: &Vec6,
+    c_ref: &Vec6,
+    t0: f64,
+    tf: f64,
+    weights: &LqrWeights,
+    samples: usize,
+) -> Result<LqrSolution> {
     let r_inv = check_weights(weights)?;
     let failure: RefCell<Option<Error>> = RefCell::new(None);
     let b_at = |t: f64| -> Option<super::Mat63> {
@@ -211,6 +330,137 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
         control_cost: yf[7],
         predicted_cost: 0.5 * dc0.dot(&(k0 * dc0)),
         delta_v: yf[8],
-        riccati,
+        riccati: Riccati::Gain(riccati),
+        gain_scale: 1.0,
+        tf,
+    })
+}
+
+/// The inverse sweep (module doc): P = K^-1 backward, the costate w = K dc forward.
+fn lqr_inverse<F: FundamentalSolutions + ?Sized>(
+    modes: &F,
+    c0: &Vec6,
+    c_ref: &Vec6,
+    t0: f64,
+    tf: f64,
+    weights: &LqrWeights,
+    samples: usize,
+) -> Result<LqrSolution> {
+    let r_inv = check_weights(weights)?;
+    let failure: RefCell<Option<Error>> = RefCell::new(None);
+    let b_at = |t: f64| -> Option<super::Mat63> {
+        match control_matrix(modes, t) {
+            Ok(b) => Some(b),
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                None
+            }
+        }
+    };
+    let p_tf = crate::astro::linalg::inverse(&weights.s, "LQR terminal weight S")?;
+    let mut m_norm: f64 = 0.0;
+    for k in 0..=8 {
+        if let Some(b) = b_at(t0 + (tf - t0) * k as f64 / 8.0) {
+            m_norm = m_norm.max((b * r_inv * b.transpose()).norm());
+        }
+    }
+    let ps = p_tf.norm().max(m_norm * (tf - t0)).max(1e-300);
+    // In the time to go sigma = tf - t (dP/dsigma = M - P Q P from sigma = 0): P doubles
+    // within ~1 / (|M| |S|) of tf, a step far below the round-off of tf itself, while sigma
+    // starts at 0 where such steps are representable (P is then nearly linear in sigma and
+    // the steps grow geometrically).
+    let riccati = solve(
+        |sigma, p: &Vec36, dp: &mut Vec36| {
+            let pp = Mat6::from_column_slice(p.as_slice());
+            let d = match b_at(tf - sigma) {
+                Some(b) => b * r_inv * b.transpose() - pp * weights.q * pp,
+                None => Mat6::from_element(f64::NAN),
+            };
+            dp.copy_from_slice(d.as_slice());
+        },
+        0.0,
+        Vec36::from_column_slice(p_tf.as_slice()),
+        tf - t0,
+        // The default first-step heuristic takes |P| / |P'| ~ 1 / (|M| |S|): too small to be
+        // representable; P is smooth (nearly linear) there, so start at 1e-6 of the span.
+        &Options { h_initial: Some(1e-6 * (tf - t0)), ..Options::with_tol(1e-11, 1e-13 * ps) },
+    );
+    if let Some(e) = failure.borrow_mut().take() {
+        return Err(e);
+    }
+    let riccati = riccati?;
+    let p_at = |t: f64| -> Result<Mat6> {
+        let p = Mat6::from_column_slice(riccati.state_at((tf - t).max(0.0))?.as_slice());
+        Ok((p + p.transpose()) * 0.5)
+    };
+    let p0 = p_at(t0)?;
+    let dc0 = c0 - c_ref;
+    let w0 = crate::astro::linalg::solve(&p0, &dc0, "inverse Riccati solution P(t0)")?;
+    // State: w, then the accumulated 1/2 dc'Qdc, 1/2 u'Ru and |u|.
+    let mut y0 = Vec9::zeros();
+    y0.fixed_rows_mut::<6>(0).copy_from(&w0);
+    let wscale = w0.norm().max(1e-300);
+    let loop_at = |t: f64, w: &Vec6| -> Option<(Vec6, Vec3)> {
+        let b = b_at(t)?;
+        let p = match p_at(t) {
+            Ok(p) => p,
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                return None;
+            }
+        };
+        Some((p * w, -(r_inv * b.transpose() * w)))
+    };
+    let closed = solve(
+        |t, y: &Vec9, dy: &mut Vec9| {
+            let w: Vec6 = y.fixed_rows::<6>(0).into_owned();
+            match loop_at(t, &w) {
+                Some((dc, u)) => {
+                    dy.fixed_rows_mut::<6>(0).copy_from(&(-(weights.q * dc)));
+                    dy[6] = 0.5 * dc.dot(&(weights.q * dc));
+                    dy[7] = 0.5 * u.dot(&(weights.r * u));
+                    dy[8] = u.norm();
+                }
+                None => dy.fill(f64::NAN),
+            }
+        },
+        t0,
+        y0,
+        tf,
+        &Options::with_tol(1e-11, 1e-13 * wscale),
+    );
+    if let Some(e) = failure.borrow_mut().take() {
+        return Err(e);
+    }
+    let closed = closed?;
+    let times = super::grid(t0, tf, samples)?;
+    let mut dcs = Vec::with_capacity(samples);
+    let mut us = Vec::with_capacity(samples);
+    for &t in &times {
+        let w: Vec6 = closed.state_at(t)?.fixed_rows::<6>(0).into_owned();
+        let (dc, u) = loop_at(t, &w).ok_or_else(|| {
+            failure.borrow_mut().take().unwrap_or_else(|| Error::invalid("LQR", "no control"))
+        })?;
+        dcs.push(dc);
+        us.push(u);
+    }
+    let yf = closed.final_state();
+    let wf: Vec6 = yf.fixed_rows::<6>(0).into_owned();
+    let dcf = p_at(tf)? * wf;
+    let k0 = crate::astro::linalg::inverse(&p0, "inverse Riccati solution P(t0)")?;
+    let k0 = (k0 + k0.transpose()) * 0.5;
+    Ok(LqrSolution {
+        times,
+        dc: dcs,
+        u: us,
+        k0,
+        terminal_cost: 0.5 * dcf.dot(&(weights.s * dcf)),
+        state_cost: yf[6],
+        control_cost: yf[7],
+        predicted_cost: 0.5 * dc0.dot(&w0),
+        delta_v: yf[8],
+        riccati: Riccati::Inverse(riccati),
+        gain_scale: 1.0,
+        tf,
     })
 }

@@ -300,7 +300,7 @@ impl Epoch {
             Epoch::True(f) | Epoch::Mean(f) | Epoch::Eccentric(f) | Epoch::SincePeriapsis(f) => f,
         };
         require_finite("epoch", value)?;
-        if !(e >= 0.0 && e < 1.0 && a > 0.0 && mu > 0.0) {
+        if !((0.0..1.0).contains(&e) && a > 0.0 && mu > 0.0) {
             return Err(Error::invalid(
                 "epoch",
                 format!("needs an ellipse (a = {a} > 0, 0 <= e = {e} < 1) and mu = {mu} > 0"),

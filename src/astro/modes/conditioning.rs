@@ -55,7 +55,7 @@ impl Conditioning {
 
     /// Whether the constants can cancel by more than [`CANCELLATION_WARNING`].
     pub fn ill_suited(&self) -> bool {
-        !(self.cancellation <= CANCELLATION_WARNING)
+        self.cancellation.is_nan() || self.cancellation > CANCELLATION_WARNING
     }
 }
 
