@@ -193,6 +193,9 @@ fn plans_know_their_chief_and_their_units() {
     let vu = float(&format!("{halo} p.total_dv_mps(em) / p.total_dv"));
     assert!((vu - 1000.0 * float("cr3bp(\"earth-moon\").vu")).abs() < 1e-9 * vu);
     let e = error(&format!("{halo} p.apply(cr3bp(\"sun-earth\"), h.state0, #{{ points: 10 }})"));
+    assert!(e.contains("cannot be flown in the"), "{e}");
+    // Another orbit of the same system: its state does not return after the plan's period.
+    let e = error(&format!("{halo} p.apply(em, h.state0 * 1.01, #{{ points: 10 }})"));
     assert!(e.contains("does not close") && e.contains("another orbit or system"), "{e}");
     let e = error(&format!("{halo} p.apply(kepler(#{{ a: 8600, e: 0.2, i: 0.4, f: 1 }}), #{{}})"));
     assert!(e.contains("not about a Keplerian chief"), "{e}");

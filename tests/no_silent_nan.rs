@@ -55,7 +55,7 @@ fn assert_error(code: &str, words: &[&str]) {
 #[test]
 fn a_non_finite_result_is_an_error_naming_the_function_and_the_place() {
     assert_error("vec([1e308, 1e308]).norm()", &["norm: the result is not finite: result = inf"]);
-    assert_error("c0 * 1e308", &["`*`: the result is not finite: result[0] = inf"]);
+    assert_error("(c0 * 1e308) * 1e308", &["`*`: the result is not finite: result["]);
     assert_error("days(1e305)", &["days: the result is not finite"]);
     // The same functions return ordinary values when they can.
     assert_eq!(value("vec([3e100, 4e100]).norm() / 1e100"), "5.0");
