@@ -1,13 +1,28 @@
-//! `check(label, value, expected, tol)`: paper-vs-relmo checks and their closing table.
+//! `check(label, value, expected, tol)` records a paper check (the expected value is a number
+//! printed in a paper); `invariant(label, value, expected, tol)` records a self-consistency
+//! check (relmo against itself, an identity, a value derived here). `relmo run` prints them as
+//! two separately titled tables; a failure in either fails the run, but only paper checks are
+//! counted as reproductions of a paper.
 
 use std::fmt::Write as _;
+
+/// What a check compares against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckKind {
+    /// A number printed in a paper (`check`).
+    Paper,
+    /// A self-consistency check: an identity, relmo against itself, a derived value (`invariant`).
+    Invariant,
+}
 
 /// One recorded check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckRow {
+    /// Paper check or self-consistency check.
+    pub kind: CheckKind,
     /// What is checked ("Table 1 c1").
     pub label: String,
-    /// The paper's number.
+    /// The expected number: the paper's for a paper check.
     pub paper: f64,
     /// relmo's number.
     pub relmo: f64,
@@ -16,6 +31,16 @@ pub struct CheckRow {
 }
 
 impl CheckRow {
+    /// A paper check.
+    pub fn paper(label: impl Into<String>, relmo: f64, paper: f64, tol: f64) -> Self {
+        CheckRow { kind: CheckKind::Paper, label: label.into(), paper, relmo, tol }
+    }
+
+    /// A self-consistency check.
+    pub fn invariant(label: impl Into<String>, relmo: f64, expected: f64, tol: f64) -> Self {
+        CheckRow { kind: CheckKind::Invariant, label: label.into(), paper: expected, relmo, tol }
+    }
+
     /// |relmo - paper|.
     pub fn diff(&self) -> f64 {
         (self.relmo - self.paper).abs()
@@ -28,8 +53,12 @@ impl CheckRow {
 
     /// The one-line report printed when the check runs.
     pub fn line(&self) -> String {
+        let (what, against) = match self.kind {
+            CheckKind::Paper => ("check", "paper"),
+            CheckKind::Invariant => ("invariant", "expected"),
+        };
         format!(
-            "check {}: relmo {} vs paper {} (|diff| {:.3e}, tol {}) {}",
+            "{what} {}: relmo {} vs {against} {} (|diff| {:.3e}, tol {}) {}",
             self.label,
             fmt_num(self.relmo),
             fmt_num(self.paper),
@@ -40,9 +69,34 @@ impl CheckRow {
     }
 }
 
-/// The table printed at the end of `relmo run`.
+/// The tables printed at the end of `relmo run`: the paper checks, then (if any) the
+/// self-consistency checks, each with its own title and tally.
 pub fn table(rows: &[CheckRow]) -> String {
-    let header = ["label", "paper", "relmo", "|diff|", "tol", "ok"];
+    let paper: Vec<&CheckRow> = rows.iter().filter(|r| r.kind == CheckKind::Paper).collect();
+    let invariants: Vec<&CheckRow> =
+        rows.iter().filter(|r| r.kind == CheckKind::Invariant).collect();
+    let mut parts = Vec::new();
+    if !paper.is_empty() || invariants.is_empty() {
+        parts.push(section(
+            "paper checks (expected: a number printed in the paper)",
+            "paper",
+            "paper checks",
+            &paper,
+        ));
+    }
+    if !invariants.is_empty() {
+        parts.push(section(
+            "self-consistency checks (not paper values)",
+            "expected",
+            "self-consistency checks",
+            &invariants,
+        ));
+    }
+    parts.join("\n\n")
+}
+
+fn section(title: &str, expected: &str, tally: &str, rows: &[&CheckRow]) -> String {
+    let header = ["label", expected, "relmo", "|diff|", "tol", "ok"];
     let cells: Vec<[String; 6]> = rows
         .iter()
         .map(|r| {
@@ -63,6 +117,7 @@ pub fn table(rows: &[CheckRow]) -> String {
         }
     }
     let mut out = String::new();
+    let _ = writeln!(out, "{title}");
     let line = |out: &mut String, row: &[String]| {
         let parts: Vec<String> = row.iter().zip(widths).map(|(c, w)| format!("{c:<w$}")).collect();
         let _ = writeln!(out, "{}", parts.join(" | ").trim_end());
@@ -76,7 +131,7 @@ pub fn table(rows: &[CheckRow]) -> String {
     let failed = rows.iter().filter(|r| !r.ok()).count();
     let _ = write!(
         out,
-        "checks: {} of {} within tolerance{}",
+        "{tally}: {} of {} within tolerance{}",
         rows.len() - failed,
         rows.len(),
         if failed > 0 { format!(", {failed} FAILED") } else { String::new() }
@@ -129,13 +184,30 @@ mod tests {
 
     #[test]
     fn table_marks_failures() {
-        let rows = vec![
-            CheckRow { label: "a".into(), paper: 1.0, relmo: 1.01, tol: 0.1 },
-            CheckRow { label: "b".into(), paper: 1.0, relmo: 2.0, tol: 0.1 },
-        ];
+        let rows = vec![CheckRow::paper("a", 1.01, 1.0, 0.1), CheckRow::paper("b", 2.0, 1.0, 0.1)];
         let t = table(&rows);
         assert!(t.contains("FAILED"));
-        assert!(t.ends_with("checks: 1 of 2 within tolerance, 1 FAILED"));
+        assert!(t.ends_with("paper checks: 1 of 2 within tolerance, 1 FAILED"));
         assert!(!rows[1].ok() && rows[0].ok());
+        assert!(!t.contains("self-consistency"));
+    }
+
+    #[test]
+    fn invariants_have_their_own_table() {
+        let rows = vec![
+            CheckRow::paper("Table 1 c1", 4.30168, 4.3, 0.05),
+            CheckRow::invariant("norm kept", 1.0 + 1e-9, 1.0, 1e-12),
+            CheckRow::invariant("closes", 1e-13, 0.0, 1e-10),
+        ];
+        let t = table(&rows);
+        let (paper, rest) = t.split_once("\n\n").expect("two tables");
+        assert!(paper.starts_with("paper checks"));
+        assert!(paper.contains("Table 1 c1") && !paper.contains("norm kept"));
+        assert!(paper.ends_with("paper checks: 1 of 1 within tolerance"));
+        assert!(rest.starts_with("self-consistency checks"));
+        assert!(rest.contains("| expected |"));
+        assert!(rest.ends_with("self-consistency checks: 1 of 2 within tolerance, 1 FAILED"));
+        assert!(rows[1].line().starts_with("invariant norm kept: relmo"));
+        assert!(rows[1].line().ends_with("FAILED"));
     }
 }

@@ -376,26 +376,51 @@ fn register_checks(engine: &mut Engine, session: &Rc<Session>) {
         engine,
         "check",
         ["label: string", "value: float", "expected: float", "tol: float", "bool"],
-        "Record a paper check: passes when |value - expected| <= tol. `relmo run` prints the \
-        table and exits 1 if any fails.",
+        "Record a paper check: `expected` is a number printed in the paper (quote where in a \
+        comment). Passes when |value - expected| <= tol. `relmo run` prints the table and exits 1 \
+        if any fails.",
         |label: &str, value: Dynamic, expected: Dynamic, tol: Dynamic| {
-            let value = number(&value, "value")?;
-            let expected = finite(&expected, "expected")?;
-            let tol = finite(&tol, "tol")?;
-            if tol < 0.0 {
-                return Err(runtime_error(format!("tol = {tol} must be >= 0")));
-            }
-            let row = CheckRow { label: label.to_string(), paper: expected, relmo: value, tol };
-            println!("{}", row.line());
-            let ok = row.ok();
-            s.record_check(row);
-            Ok(ok)
+            record(&s, CheckRow::paper, label, value, expected, tol)
         }
     );
     let s = session.clone();
-    reg!(engine, "checks_table", ["string"], "The table of the checks recorded so far.", || {
+    reg!(
+        engine,
+        "invariant",
+        ["label: string", "value: float", "expected: float", "tol: float", "bool"],
+        "Record a self-consistency check (an identity, relmo against itself, a derived value): \
+        printed in its own table after the paper checks; a failure fails the run like a paper \
+        check.",
+        |label: &str, value: Dynamic, expected: Dynamic, tol: Dynamic| {
+            record(&s, CheckRow::invariant, label, value, expected, tol)
+        }
+    );
+    let s = session.clone();
+    reg!(engine, "checks_table", ["string"], "The tables of the checks recorded so far.", || {
         Ok(checks::table(&s.checks()))
     });
+}
+
+/// Validate and record one check row of either kind.
+fn record(
+    session: &Session,
+    make: fn(String, f64, f64, f64) -> CheckRow,
+    label: &str,
+    value: Dynamic,
+    expected: Dynamic,
+    tol: Dynamic,
+) -> super::errors::RhaiResult<bool> {
+    let value = number(&value, "value")?;
+    let expected = finite(&expected, "expected")?;
+    let tol = finite(&tol, "tol")?;
+    if tol < 0.0 {
+        return Err(runtime_error(format!("tol = {tol} must be >= 0")));
+    }
+    let row = make(label.to_string(), value, expected, tol);
+    println!("{}", row.line());
+    let ok = row.ok();
+    session.record_check(row);
+    Ok(ok)
 }
 
 fn is_identifier(name: &str) -> bool {

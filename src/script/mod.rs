@@ -26,7 +26,7 @@
 //! | [`plot`] | `plot(#{...})`: general SVG figures through [`crate::plot`] |
 //! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes` |
 //! | [`callbacks`] | `sort`, `sort_by`, `dedup` with a comparator that raise its errors |
-//! | [`checks`] | `check(label, value, expected, tol)` and the closing table |
+//! | [`checks`] | `check` (paper) and `invariant` (self-consistency) rows and their closing tables |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 //!
 //! **Script types.** A value a script holds is a Rust type with the name scripts see:
