@@ -68,6 +68,58 @@ fn polylines(svg: &str, color: &str) -> Vec<Vec<(f64, f64)>> {
         .collect()
 }
 
+/// How many `<polyline>` elements with stroke `color` carry the attribute text `attr`.
+fn elements_with(svg: &str, color: &str, attr: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter_map(|el| el.split("/>").next())
+        .filter(|e| e.contains(&format!("stroke=\"{color}\"")) && e.contains(attr))
+        .count()
+}
+
+#[test]
+fn curves_are_written_at_sub_pixel_precision() {
+    // plotters' SVG backend rounds to whole pixels, which draws a circle as a staircase;
+    // relmo writes curve vertices with fractional coordinates, in 2D, 3D and grid panels.
+    let circle = ellipse(400, 1.0, 1.0);
+    let fig2 = Figure2d::new("circle").series(Series::new(circle.clone())).equal_aspect(true);
+    let circle3: Vec<[f64; 3]> = circle.iter().map(|p| [p[0], p[1], 0.3 * p[0]]).collect();
+    let fig3 = Figure3d::new("circle 3d").series(Series::new(circle3));
+    let grid = Grid::new("grid", 1, 2)
+        .panel(Figure2d::new("a").series(Series::new(circle.clone())))
+        .panel(Figure2d::new("b").series(Series::new(circle.clone())));
+    for svg in [render_svg(&fig2).unwrap(), render_svg(&fig3).unwrap(), render_svg(&grid).unwrap()]
+    {
+        assert!(!svg.contains("@@relmo-path"), "a placeholder was left in the document");
+        let curves: Vec<Vec<(f64, f64)>> =
+            polylines(&svg, "#1F77B4").into_iter().filter(|p| p.len() > 50).collect();
+        assert!(!curves.is_empty(), "no curve found");
+        for curve in &curves {
+            let fractional = curve
+                .iter()
+                .filter(|p| p.0.fract().abs() > 1e-9 || p.1.fract().abs() > 1e-9)
+                .count();
+            assert!(
+                fractional * 2 > curve.len(),
+                "{fractional} of {} vertices have fractional coordinates",
+                curve.len()
+            );
+        }
+    }
+    // In the 2D figure the vertices lie on the circle to sub-pixel accuracy: the distance
+    // from the centre varies by far less than the half pixel that rounding would give.
+    let fig = fig2.clone();
+    let layout = fig.layout().unwrap();
+    let (cx, cy) = layout.to_pixel(0.0, 0.0);
+    let (rx, _) = layout.to_pixel(1.0, 0.0);
+    let svg = render_svg(&fig).unwrap();
+    let curve = polylines(&svg, "#1F77B4").into_iter().max_by_key(|p| p.len()).unwrap();
+    let worst =
+        curve.iter().map(|p| ((p.0 - cx).hypot(p.1 - cy) - (rx - cx)).abs()).fold(0.0, f64::max);
+    // Tolerance: the 2-decimal output (0.005 px) plus the chord sag of 400 segments.
+    assert!(worst < 0.05, "vertex off the circle by {worst} px");
+}
+
 #[test]
 fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
     let tmp = scratch("plot-fig2d");
@@ -89,12 +141,13 @@ fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
         assert!(svg.contains(text), "missing legend entry {text}");
     }
     // Series 1 is one solid polyline (plus its legend sample) in the first cycle colour;
-    // series 2 is dashed: many short polylines in the second colour.
+    // series 2 is dashed: one polyline with a dash pattern in the second colour.
     let s1 = polylines(&svg, "#1F77B4");
     assert_eq!(s1.len(), 2, "series 1: orbit + legend sample");
     assert!(s1.iter().any(|p| p.len() > 100));
     let s2 = polylines(&svg, "#FF7F0E");
-    assert!(s2.len() > 20, "dashed series: {} dashes", s2.len());
+    assert_eq!(s2.len(), 2, "series 2: orbit + legend sample");
+    assert_eq!(elements_with(&svg, "#FF7F0E", "stroke-dasharray=\"10,6\""), 2, "dashed, width 2");
     // Markers: a circle (dot), a polygon star (10 vertices) and triangle (3), cross lines.
     assert!(svg.contains("<circle"));
     let polygons: Vec<usize> = svg
@@ -105,8 +158,9 @@ fn a_2d_figure_holds_title_labels_legend_lines_and_markers() {
         .collect();
     assert!(polygons.contains(&10), "star: {polygons:?}");
     assert!(polygons.contains(&3), "triangle: {polygons:?}");
-    // Vertical lines: dotted grey segments.
-    assert!(polylines(&svg, "#808080").len() > 20);
+    // Vertical lines: dotted grey lines.
+    assert_eq!(polylines(&svg, "#808080").len(), 2);
+    assert_eq!(elements_with(&svg, "#808080", "stroke-dasharray=\"1,3\""), 2);
     assert_eq!(files_in(&dir), vec!["fig.svg".to_string()], "no temporary file remains");
 }
 

@@ -4,16 +4,20 @@
 use super::model::{Color, LineStyle, MarkerShape};
 use super::PlotError;
 use plotters::coord::Shift;
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::Color as _;
+use std::cell::RefCell;
+use std::fmt::Write as _;
 
 /// The drawing area every figure is rendered into.
 pub(crate) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// A pixel position (x right, y down) relative to the area being drawn.
 pub(crate) type Px = (i32, i32);
+
+/// A sub-pixel position, as curves are drawn.
+pub(crate) type PxF = (f64, f64);
 
 /// Font sizes as plotters takes them; the SVG `font-size` is this divided by 1.24.
 pub(crate) const TITLE_FONT: f64 = 22.0;
@@ -26,6 +30,17 @@ const FONT: &str = "sans-serif";
 /// by the viewer; 0.6 em per character is generous for a sans-serif font).
 pub(crate) fn text_width(text: &str, size: f64) -> i32 {
     (text.chars().count() as f64 * 0.6 * size / 1.24).ceil() as i32
+}
+
+/// The x at which to centre `text` (plotters font size `size`) near `centre` so that it
+/// stays inside [4, width - 4] px: a long title over an off-centre plot is moved inwards,
+/// one wider than the figure is centred on it.
+pub(crate) fn centred_x(centre: i32, text: &str, size: f64, width: i32) -> i32 {
+    let half = text_width(text, size) / 2;
+    if 2 * half + 8 >= width {
+        return width / 2;
+    }
+    centre.clamp(4 + half, width - 4 - half)
 }
 
 /// Map a plotters error into ours.
@@ -98,15 +113,11 @@ impl PixelRect {
     }
 
     /// Whether any segment of the polyline runs through the rectangle.
-    pub(crate) fn hit_by_path(&self, path: &[Px]) -> bool {
+    pub(crate) fn hit_by_path(&self, path: &[PxF]) -> bool {
         if path.len() == 1 {
-            return self.contains(path[0]);
+            return self.clip(path[0], path[0]).is_some();
         }
-        path.windows(2).any(|w| {
-            let a = (w[0].0 as f64, w[0].1 as f64);
-            let b = (w[1].0 as f64, w[1].1 as f64);
-            self.clip(a, b).is_some()
-        })
+        path.windows(2).any(|w| self.clip(w[0], w[1]).is_some())
     }
 
     pub(crate) fn contains(&self, p: Px) -> bool {
@@ -143,18 +154,18 @@ pub(crate) fn thin(points: &[(f64, f64)], min_px: f64) -> Vec<(f64, f64)> {
     out
 }
 
-/// Split a polyline at non-finite points, thin it, clip it to `rect` and round to pixels,
-/// dropping repeated pixels (a 20k-point orbit becomes a few hundred vertices).
-pub(crate) fn clipped_paths(points: &[(f64, f64)], rect: &PixelRect) -> Vec<Vec<Px>> {
-    let points = &thin(points, 3.0)[..];
+/// Split a polyline at non-finite points, thin it and clip it to `rect`, keeping sub-pixel
+/// coordinates (a 20k-point orbit becomes a few hundred vertices).
+pub(crate) fn clipped_paths(points: &[(f64, f64)], rect: &PixelRect) -> Vec<Vec<PxF>> {
+    let points = &thin(points, THIN_PX)[..];
     let rect = rect.inflate(1);
-    let mut paths: Vec<Vec<Px>> = Vec::new();
-    let mut current: Vec<Px> = Vec::new();
-    let round = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
-    let push = |current: &mut Vec<Px>, p: Px| {
-        if current.last() != Some(&p) {
-            current.push(p);
-        }
+    let mut paths: Vec<Vec<PxF>> = Vec::new();
+    let mut current: Vec<PxF> = Vec::new();
+    let inside = |p: PxF| {
+        p.0 >= rect.left as f64
+            && p.0 <= rect.right as f64
+            && p.1 >= rect.top as f64
+            && p.1 <= rect.bottom as f64
     };
     let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
     let mut prev: Option<(f64, f64)> = None;
@@ -166,17 +177,17 @@ pub(crate) fn clipped_paths(points: &[(f64, f64)], rect: &PixelRect) -> Vec<Vec<
         }
         match prev {
             None => {
-                if rect.contains(round(*p)) {
-                    push(&mut current, round(*p));
+                if inside(*p) {
+                    current.push(*p);
                 }
             }
             Some(a) => match rect.clip(a, *p) {
                 Some((c0, c1)) => {
                     if current.is_empty() || c0 != a {
                         flush(&mut paths, &mut current);
-                        push(&mut current, round(c0));
+                        current.push(c0);
                     }
-                    push(&mut current, round(c1));
+                    current.push(c1);
                     if c1 != *p {
                         flush(&mut paths, &mut current);
                     }
@@ -190,36 +201,108 @@ pub(crate) fn clipped_paths(points: &[(f64, f64)], rect: &PixelRect) -> Vec<Vec<
     paths
 }
 
-fn flush(paths: &mut Vec<Vec<Px>>, current: &mut Vec<Px>) {
+/// Vertices closer than this (px) to the previous one are dropped before drawing.
+pub(crate) const THIN_PX: f64 = 2.0;
+
+fn flush(paths: &mut Vec<Vec<PxF>>, current: &mut Vec<PxF>) {
     if !current.is_empty() {
         paths.push(std::mem::take(current));
     }
 }
 
-/// Draw one polyline in `style`.
+thread_local! {
+    /// Polylines written as SVG text at sub-pixel precision. plotters' SVG backend rounds
+    /// every coordinate to a whole pixel, which draws curves as staircases; so a polyline is
+    /// drawn as a placeholder text element and [`put_raw_paths`] swaps in the real element
+    /// once the document is complete.
+    static RAW_PATHS: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The placeholder text of raw path `k` (characters no label uses).
+fn placeholder(k: usize) -> String {
+    format!("@@relmo-path-{k}@@")
+}
+
+/// Forget raw paths left by a render that failed half-way (call before rendering).
+pub(crate) fn clear_raw_paths() {
+    RAW_PATHS.with(|r| r.borrow_mut().clear());
+}
+
+/// Replace every placeholder in `svg` by its polyline element.
+pub(crate) fn put_raw_paths(svg: &str) -> Result<String, PlotError> {
+    let raw = RAW_PATHS.with(|r| std::mem::take(&mut *r.borrow_mut()));
+    if raw.is_empty() {
+        return Ok(svg.to_string());
+    }
+    let mut out = String::with_capacity(svg.len() + raw.iter().map(String::len).sum::<usize>());
+    let mut rest = svg;
+    for (k, element) in raw.iter().enumerate() {
+        let token = format!(">\n{}\n</text>", placeholder(k));
+        let missing = || PlotError::Render(format!("path placeholder {k} not found"));
+        let at = rest.find(&token).ok_or_else(missing)?;
+        let open = rest[..at].rfind("<text").ok_or_else(missing)?;
+        out.push_str(&rest[..open]);
+        out.push_str(element);
+        rest = &rest[at + token.len()..];
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+/// Draw one polyline in `style` at sub-pixel precision (coordinates relative to `area`).
 pub(crate) fn draw_path(
     area: &Area,
-    path: &[Px],
+    path: &[PxF],
     style: LineStyle,
     color: Color,
     width: u32,
 ) -> Result<(), PlotError> {
-    let shape = color.to_plotters().stroke_width(width.max(1));
+    let path: Vec<PxF> =
+        path.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+    if path.is_empty() {
+        return Ok(());
+    }
     if path.len() == 1 {
         let r = width.max(2) as i32 / 2;
-        return area.draw(&Circle::new(path[0], r, shape.filled())).map_err(render_err);
+        let at = (path[0].0.round() as i32, path[0].1.round() as i32);
+        let shape = color.to_plotters().stroke_width(width.max(1));
+        return area.draw(&Circle::new(at, r, shape.filled())).map_err(render_err);
     }
-    let w = width.max(1) as i32;
-    match style {
-        LineStyle::Solid => area.draw(&PathElement::new(path.to_vec(), shape)),
-        LineStyle::Dashed => {
-            area.draw(&DashedPathElement::new(path.iter().copied(), 4 * w + 2, 2 * w + 2, shape))
-        }
-        LineStyle::Dotted => {
-            area.draw(&DashedPathElement::new(path.iter().copied(), w, 2 * w + 1, shape))
-        }
+    let w = width.max(1);
+    let dashes = match style {
+        LineStyle::Solid => String::new(),
+        LineStyle::Dashed => format!(r#" stroke-dasharray="{},{}""#, 4 * w + 2, 2 * w + 2),
+        LineStyle::Dotted => format!(r#" stroke-dasharray="{},{}""#, w, 2 * w + 1),
+    };
+    // Placeholders are positioned by plotters relative to the whole document: shift by the
+    // area's offset (grid panels are sub-areas).
+    let (bx, by) = area.get_base_pixel();
+    let mut points = String::with_capacity(path.len() * 14);
+    for (x, y) in &path {
+        let _ = write!(points, "{},{} ", fmt_px(x + bx as f64), fmt_px(y + by as f64));
     }
-    .map_err(render_err)
+    let points = points.trim_end();
+    let element = format!(
+        r##"<polyline fill="none" opacity="1" stroke="#{:02X}{:02X}{:02X}" stroke-width="{w}"{dashes} stroke-linejoin="round" points="{points}"/>"##,
+        color.r, color.g, color.b
+    );
+    let k = RAW_PATHS.with(|r| {
+        let mut r = r.borrow_mut();
+        r.push(element);
+        r.len() - 1
+    });
+    draw_text(area, &placeholder(k), (0, 0), TICK_FONT, HPos::Left, VPos::Top)
+}
+
+/// A pixel coordinate with two decimals (1/100 px), trailing zeros dropped.
+fn fmt_px(v: f64) -> String {
+    let s = format!("{v:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
 }
 
 /// Draw one marker symbol of radius `size` centred at `at`.
@@ -335,7 +418,7 @@ impl Legend {
             match *sample {
                 Sample::Line { style, color, width } => draw_path(
                     area,
-                    &[(x0 + PAD, yc), (x0 + PAD + SAMPLE, yc)],
+                    &[((x0 + PAD) as f64, yc as f64), ((x0 + PAD + SAMPLE) as f64, yc as f64)],
                     style,
                     color,
                     width,

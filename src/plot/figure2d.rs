@@ -1,7 +1,7 @@
 //! A 2D figure: lines, markers and vertical lines on x-y axes with a title, axis labels,
 //! a legend, automatic ranges and an optional equal aspect ratio.
 
-use super::draw::{self, Area, Legend, PixelRect, Px, Sample};
+use super::draw::{self, Area, Legend, PixelRect, PxF, Sample};
 use super::model::{Color, Markers2d, Series2d, VLine};
 use super::{check_markers, check_series, PlotError};
 use plotters::prelude::*;
@@ -294,7 +294,7 @@ impl Figure2d {
     }
 
     /// Whether any line, marker or vertical line passes through `bx`.
-    fn hits(&self, layout: &Layout2d, paths: &[Vec<Vec<Px>>], bx: &PixelRect) -> bool {
+    fn hits(&self, layout: &Layout2d, paths: &[Vec<Vec<PxF>>], bx: &PixelRect) -> bool {
         if paths.iter().flatten().any(|path| bx.hit_by_path(path)) {
             return true;
         }
@@ -354,7 +354,7 @@ impl Figure2d {
     }
 
     /// Every series as clipped pixel polylines.
-    fn pixel_paths(&self, layout: &Layout2d) -> Vec<Vec<Vec<Px>>> {
+    fn pixel_paths(&self, layout: &Layout2d) -> Vec<Vec<Vec<PxF>>> {
         self.series
             .iter()
             .map(|s| {
@@ -371,10 +371,12 @@ impl Figure2d {
         let (w, h) = area.dim_in_pixel();
         let layout = self.layout_in(w as i32, h as i32)?;
         let p = layout.plot;
+        let title_x =
+            draw::centred_x(p.left + p.width() / 2, &self.title, draw::TITLE_FONT, w as i32);
         draw::draw_text(
             area,
             &self.title,
-            (p.left + p.width() / 2, 8),
+            (title_x, 8),
             draw::TITLE_FONT,
             HPos::Center,
             VPos::Top,
@@ -415,9 +417,9 @@ impl Figure2d {
 
         for v in &self.vlines {
             let (x, _) = layout.to_pixel(v.x, 0.0);
-            let x = x.round() as i32;
-            if x >= p.left && x <= p.right {
-                draw::draw_path(area, &[(x, p.top), (x, p.bottom)], v.style, v.color, 1)?;
+            if x >= p.left as f64 && x <= p.right as f64 {
+                let (top, bottom) = (p.top as f64, p.bottom as f64);
+                draw::draw_path(area, &[(x, top), (x, bottom)], v.style, v.color, 1)?;
             }
         }
         for (i, (s, paths)) in self.series.iter().zip(self.pixel_paths(&layout)).enumerate() {

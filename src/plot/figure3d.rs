@@ -1,7 +1,7 @@
 //! A 3D figure: lines and markers in a box with ticks, seen from an elevation and an
 //! azimuth; z points up.
 
-use super::draw::{self, Area, Legend, Px, Sample};
+use super::draw::{self, Area, Legend, Px, PxF, Sample};
 use super::model::{Color, Markers3d, Series3d};
 use super::{check_markers, check_series, PlotError};
 use plotters::prelude::*;
@@ -210,7 +210,7 @@ impl Figure3d {
         draw::draw_text(
             area,
             &self.title,
-            ((w - reserve) / 2, 8),
+            (draw::centred_x((w - reserve) / 2, &self.title, draw::TITLE_FONT, w), 8),
             draw::TITLE_FONT,
             HPos::Center,
             VPos::Top,
@@ -263,6 +263,28 @@ impl Figure3d {
             }
         };
 
+        // The same projection in floating point, for sub-pixel curves: plotters maps each
+        // axis linearly onto an integer cube and projects it with an affine matrix, both
+        // rounded to whole pixels.
+        let spec = plotting.as_coord_spec();
+        let m = *spec.projection().as_ref();
+        let (lo, hi) = (spec.map_3d(&yr.0, &zr.0, &xr.0), spec.map_3d(&yr.1, &zr.1, &xr.1));
+        let axis = |v: f64, r: (f64, f64), a: i32, b: i32| {
+            a as f64 + (v - r.0) / (r.1 - r.0) * (b - a) as f64
+        };
+        let project_f = |p: &[f64; 3]| -> PxF {
+            if !p.iter().all(|v| v.is_finite()) {
+                return (f64::NAN, f64::NAN);
+            }
+            let c = [
+                axis(p[1], yr, lo.0, hi.0),
+                axis(p[2], zr, lo.1, hi.1),
+                axis(p[0], xr, lo.2, hi.2),
+            ];
+            let row = |r: usize| c[0] * m[r][0] + c[1] * m[r][1] + c[2] * m[r][2] + m[r][3];
+            (row(0) - base.0 as f64, row(1) - base.1 as f64)
+        };
+
         // Axis titles: x and y beyond the middle of the front bottom edge, away from the
         // box centre; z above the top of the leftmost vertical edge (where its ticks are).
         let centre = project(&[0.5 * (xr.0 + xr.1), 0.5 * (yr.0 + yr.1), 0.5 * (zr.0 + zr.1)]);
@@ -295,22 +317,11 @@ impl Figure3d {
 
         for (i, s) in self.series.iter().enumerate() {
             let color = s.color.unwrap_or_else(|| Color::cycle(i));
-            let projected: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .map(|p| project(p).map_or((f64::NAN, f64::NAN), |(x, y)| (x as f64, y as f64)))
-                .collect();
-            let thinned = draw::thin(&projected, 3.0);
+            let projected: Vec<PxF> = s.points.iter().map(project_f).collect();
+            let thinned = draw::thin(&projected, draw::THIN_PX);
             for run in thinned.split(|p| !p.0.is_finite()) {
-                let mut path: Vec<Px> = Vec::with_capacity(run.len());
-                for p in run {
-                    let px = (p.0 as i32, p.1 as i32);
-                    if path.last() != Some(&px) {
-                        path.push(px);
-                    }
-                }
-                if !path.is_empty() {
-                    draw::draw_path(area, &path, s.style, color, s.width)?;
+                if !run.is_empty() {
+                    draw::draw_path(area, run, s.style, color, s.width)?;
                 }
             }
         }

@@ -118,13 +118,15 @@ fn svg_string(
 ) -> Result<String, PlotError> {
     figure2d::check_size(size.0, size.1)?;
     let mut buf = String::new();
+    draw::clear_raw_paths();
     {
         let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw::render_err)?;
         draw(&root)?;
         root.present().map_err(draw::render_err)?;
     }
-    Ok(draw::xml_safe(buf))
+    // Curves are written by us at sub-pixel precision (see `draw::draw_path`).
+    Ok(draw::xml_safe(draw::put_raw_paths(&buf)?))
 }
 
 /// Render `figure` and write it to `path` atomically: the SVG is rendered in memory, written
