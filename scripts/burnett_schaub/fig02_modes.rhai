@@ -26,7 +26,12 @@ for k in 0..circle.y.len() {
 }
 let radius = (ymax - ymin) / 2.0;
 let centre = (ymax + ymin) / 2.0;
-check("Fig. 2 mode 5: radius / centre distance = e", radius / centre, 0.4, 1e-5);
-check("Fig. 2 mode 1: x = 0 (a line in y)", xline, 0.0, 1e-9);
-check("Fig. 2 mode 1 and mode 5: same max |y|", lmax, ymax, 1e-5);
-check("Fig. 2 mode 1 and mode 5: same min |y|", lmin, ymin, 1e-5);
+// Sec. II.A text: "the chief eccentricity dictates the ratio of the offset circle's radius to
+// its distance from the origin", with e = 0.4 printed for Fig. 2 (half a unit: 0.05).
+check("Fig. 2 mode 5: radius / centre distance (= e)", radius / centre, 0.4, 0.05);
+// Self-consistency: the same statements against relmo's own numbers, at the sampling's
+// resolution (2001 points per orbit: ~1e-6 of the extremes).
+invariant("Fig. 2 mode 5: radius / centre distance = chief.e", radius / centre, chief.e, 1e-5);
+invariant("Fig. 2 mode 1: x = 0 (a line in y)", xline, 0.0, 1e-9);
+invariant("Fig. 2 mode 1 and mode 5: same max |y|", lmax, ymax, 1e-5);
+invariant("Fig. 2 mode 1 and mode 5: same min |y|", lmin, ymin, 1e-5);

@@ -25,4 +25,10 @@ for k in 0..=20 {
     let e = vec([d[0], d[1], d[2]]).norm();
     if e > worst { worst = e }
 }
-check("Fig. 4: |Psi c - nonlinear deputy| over one orbit [km] (second order)", worst, 0.0, 0.016);
+// The paper prints no number for Fig. 4. Self-consistency: the linear orbit misses the exact
+// deputy by second-order terms, bounded over one orbit by (n T) rho_max^2 / r_p (as in
+// tests/control.rs), rho_max the largest separation.
+let rho = 0.0;
+for k in 0..orbit.x.len() { rho = max(rho, vec([orbit.x[k], orbit.y[k], orbit.z[k]]).norm()); }
+let rp = chief.a * (1.0 - chief.e);
+invariant("Fig. 4: |Psi c - nonlinear deputy| over one orbit [km] (second order)", worst, 0.0, 2.0 * deg(180.0) * rho * rho / rp);

@@ -6,7 +6,8 @@
 // paper; relmo's reading (src/astro/modes/cartesian.rs) is the Jordan basis on the Cartesian
 // unit vectors (x, xdot with the no-drift ydot, the circle forced by the Jordan chain, and
 // ydot for the drift): three non-trivial planar modes, as the text says. The drift constant
-// is ~0, so mode 6 stays near the origin. Initial points are dots.
+// is ~0, so mode 6 stays near the origin. Initial points are dots. The paper prints no
+// numbers for these figures: the checks are identities (self-consistency).
 
 let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25.0), raan: 0.0, argp: deg(270.001), f: deg(90.0) });
 let x0 = chief.deputy(#{ da: 0.0, de: 0.0002, di: deg(0.02), draan: 0.0, dargp: 0.0, df: deg(0.003) });
@@ -28,5 +29,5 @@ for family in ["cartesian", "spherical"] {
         let e = vec([sum[0] - x[0], sum[1] - x[1]]).norm();
         if e > worst { worst = e }
     }
-    check(`Fig. ${if family == "cartesian" { 5 } else { 6 }}: in-plane modes sum to the orbit [km]`, worst, 0.0, 1e-9);
+    invariant(`Fig. ${if family == "cartesian" { 5 } else { 6 }}: in-plane modes sum to the orbit [km]`, worst, 0.0, 1e-9);
 }

@@ -4,7 +4,9 @@
 // that norm(c) equals the original norm(c) (Sec. IV.A). The original orbit is black; the
 // initial point (t0) is a dot and the mid-orbit point (t0 + T/2) an x. The ranges are this
 // script's choice (the paper does not print them); the checks state the prose: c1 shifts the
-// orbit along-track and leaves the x extent unchanged; re-scaling keeps norm(c).
+// orbit along-track and leaves the x extent unchanged; re-scaling keeps norm(c). These hold
+// by construction (mode 1 has no x part; the re-scaling is relmo's): self-consistency checks,
+// not paper numbers (the paper prints none for Fig. 7-9).
 
 let chief = kepler(#{ a: 8600.0, e: 0.2, i: deg(25.0), raan: 0.0, argp: deg(270.001), f: deg(90.0) });
 let modes = chief.modes("spherical");
@@ -34,10 +36,10 @@ figure("fig09_c5_rescaled.svg", "B&S Fig. 9: variations with c5 (re-scaled)", c5
 // Prose checks. The x extent is the same for every c1 (mode 1 has no x component).
 fn extent(v) { let lo = 1e9; let hi = -1e9; for a in v { if a < lo { lo = a } if a > hi { hi = a } } hi - lo }
 let dx = extent(original.x);
-for cv in c1 { check(`Fig. 7 c1 = ${cv.value}: x extent unchanged [km]`, extent(cv.x), dx, 1e-9); }
+for cv in c1 { invariant(`Fig. 7 c1 = ${cv.value}: x extent unchanged [km]`, extent(cv.x), dx, 1e-9); }
 // Increasing c1 shifts the motion along-track: the mean y grows with c1 (by the mean of mode 1).
 fn mean(v) { let s = 0.0; for a in v { s += a } s / v.len() }
 let m1 = modes.mode_trajectory(1, #{ points: 300 });
-check("Fig. 7: along-track shift per unit c1 = mean y of mode 1 (> 0)", (mean(c1[5].y) - mean(c1[0].y)) / 12.0, mean(m1.y), 1e-9);
-for cv in c3 { check(`Fig. 8 c3 = ${cv.value}: norm(c) kept [km]`, cv.c.norm(), c.norm(), 1e-12); }
-for cv in c5 { check(`Fig. 9 c5 = ${cv.value}: norm(c) kept [km]`, cv.c.norm(), c.norm(), 1e-12); }
+invariant("Fig. 7: along-track shift per unit c1 = mean y of mode 1 (> 0)", (mean(c1[5].y) - mean(c1[0].y)) / 12.0, mean(m1.y), 1e-9);
+for cv in c3 { invariant(`Fig. 8 c3 = ${cv.value}: norm(c) kept [km]`, cv.c.norm(), c.norm(), 1e-12); }
+for cv in c5 { invariant(`Fig. 9 c5 = ${cv.value}: norm(c) kept [km]`, cv.c.norm(), c.norm(), 1e-12); }

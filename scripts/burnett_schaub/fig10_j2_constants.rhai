@@ -67,15 +67,24 @@ print("wrote " + plot_constants([lin, reinit], "fig10_reinit.svg", #{
     labels: ["one set of modes", "re-initialised every orbit"] }));
 print("wrote " + lin.write_csv("fig10_j2_constants.csv"));
 
+// Paper checks: Table 1 (the initial constants), half a unit of the last printed digit.
 let c0 = lin.first;
-check("Table 1 c1 [km]", c0[0], 4.3, 0.05);
-check("Table 1 c2 [km]", c0[1], 0.0, 0.005);
-check("Table 1 c3 [km]", c0[2], 7.07, 0.005);
-check("Table 1 c4 [km]", c0[3], 3.60, 0.005);
-check("Table 1 c5 [km]", c0[4], 3.61, 0.005);
-check("Table 1 c6 [km]", c0[5], -0.014, 0.0005);
-check("c5, c6 move oppositely: corr(dc5, dc6) near -1", r56, -1.0, 0.1);
-check("oscillations grow: c5 range orbit 3 > 2x orbit 1", if growth > 2.0 { 1 } else { 0 }, 1, 0);
-check("Eq. 30 = linear STM about the J2 chief [km]", vs_stm, 0.0, 1e-7);
-check("Eq. 30 = J2 truth - two-body truth [km] (measured 0.022)", worst.call(vs_truth), 0.0, 0.03);
-check("re-initialising every orbit stops the growth (c5 range ratio)", re_growth, 1.0, 0.05);
+check("Table 1 c1 [km]", c0[0], 4.3, 0.05);       // Table 1, "Modal Constants": c = (4.3, ...)
+check("Table 1 c2 [km]", c0[1], 0.0, 0.05);       // Table 1, "Modal Constants": c = (., 0.0, ...)
+check("Table 1 c3 [km]", c0[2], 7.07, 0.005);     // Table 1, "Modal Constants": c = (., ., 7.07, ...)
+check("Table 1 c4 [km]", c0[3], 3.60, 0.005);     // Table 1, "Modal Constants": c = (..., 3.60, ., .)
+check("Table 1 c5 [km]", c0[4], 3.61, 0.005);     // Table 1, "Modal Constants": c = (..., 3.61, .)
+check("Table 1 c6 [km]", c0[5], -0.014, 0.0005);  // Table 1, "Modal Constants": c = (..., -0.014)
+// Fig. 10 has no printed numbers: its prose ("small oscillations ... grow", "opposing
+// behaviors of c5 and c6", re-initialisation) is restated as self-consistency checks.
+invariant("c5, c6 move oppositely: corr(dc5, dc6) near -1", r56, -1.0, 0.1);
+invariant("oscillations grow: c5 range orbit 3 > 2x orbit 1 (1 = yes)", if growth > 2.0 { 1 } else { 0 }, 1, 0);
+invariant("Eq. 30 = linear STM about the J2 chief [km]", vs_stm, 0.0, 1e-7);
+// Eq. 30 is linear in the J2 effect about the Keplerian relative motion; the cross terms it
+// neglects (J2 x Keplerian nonlinearity) are of relative size (n t) rho / r_p over 3 orbits.
+let changes = lin.max_abs_change();
+let biggest = changes.reduce(|a, x| max(a, x), 0.0);
+let cross = 3.0 * 2.0 * deg(180.0) * 6.5 / (chief.a * (1.0 - chief.e));
+print("cross-term bound: " + cross + " x the largest J2 change " + biggest + " km");
+invariant("Eq. 30 = J2 truth - two-body truth [km]", worst.call(vs_truth), 0.0, cross * biggest);
+invariant("re-initialising every orbit stops the growth (c5 range ratio)", re_growth, 1.0, 0.05);

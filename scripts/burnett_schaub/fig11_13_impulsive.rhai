@@ -95,16 +95,22 @@ files.push(plot(#{ file: "fig13_transfer.svg", kind: "3d", title: "B&S Fig. 13: 
               #{ label: "chief", points: [[0.0, 0.0, 0.0]], shape: "star", size: 9 }] }));
 print("wrote " + files);
 
-// Checks. 2.7 m/s and 5 burns as printed (one decimal: 0.05 m/s).
-check("Fig. 11-13: number of burns", plan.count, 5, 0);
-check("Fig. 11-13: total dv [m/s]", to_mps(plan.total_dv), 2.7, 0.05);
-check("primal - dual (Eq. 61) [relative]", plan.gap, 0.0, 1e-6);
-check("linear model reaches c* [relative]", plan.target_error, 0.0, 1e-7);
-check("Eq. 63 residual on the active times", plan.eq63_residual, 0.0, 1e-6);
+// The printed two-burn cost is explained, not checked (see the header).
+print(`Sec. IV.C "7.0 m/s for a two-burn transfer in the same interval": NOT reproduced. Burns at the interval end points`);
+print(`  cost ${to_mps(ends.total_dv)} m/s here (near-singular geometry, flagged above); the end-point transfer costs 7.0 m/s only`);
+print(`  for t2 = t0 + ${lo} s, and the best grid pair costs ${to_mps(scan.best.total_dv)} m/s.`);
+
+// Paper checks (Sec. IV.C text): 5 burns and 2.7 m/s (one decimal: 0.05 m/s).
+check("Fig. 11-13: number of burns", plan.count, 5, 0);              // Sec. IV.C text: "5 maneuvers"
+check("Fig. 11-13: total dv [m/s]", to_mps(plan.total_dv), 2.7, 0.05);  // Sec. IV.C text: "a combined delta-V of only 2.7 m/s"
+
+// Self-consistency.
+invariant("primal - dual (Eq. 61) [relative]", plan.gap, 0.0, 1e-6);
+invariant("linear model reaches c* [relative]", plan.target_error, 0.0, 1e-7);
+invariant("Eq. 63 residual on the active times", plan.eq63_residual, 0.0, 1e-6);
 // Second-order bound (tests/control.rs): (n tau) rho_max^2 / r_p, rho_max ~ 6.5 km.
 let rp = chief.a * (1.0 - chief.e);
-check("nonlinear two-body residual [km] (second order)", applied.position_residual, 0.0,
+invariant("nonlinear two-body residual [km] (second order)", applied.position_residual, 0.0,
       chief.mean_motion * t_end * 6.5 * 6.5 / rp);
-// The printed 7.0 m/s: not reproducible (see the header); the end points are flagged.
-check("end-point two-burn flagged near-singular", ends.warnings.len(), 1, 0);
-check("best two-burn pair - optimum >= 0 [m/s]", if scan.best.total_dv >= plan.total_dv * (1.0 - 1e-9) { 1 } else { 0 }, 1, 0);
+invariant("end-point two-burn flagged near-singular (warnings)", ends.warnings.len(), 1, 0);
+invariant("best two-burn pair - optimum >= 0 (1 = yes)", if scan.best.total_dv >= plan.total_dv * (1.0 - 1e-9) { 1 } else { 0 }, 1, 0);

@@ -26,20 +26,25 @@ let w_exact = exact.modes().frequencies;
 print("at exactly 9.504 d: omega = " + w_exact);
 
 let files = [
-    plot_orbit(halo, "fig14_stable_halo.svg", #{ title: "Fig. 14: stable northern L2 halo, T = 9.504 d" }),
+    plot_orbit(halo, "fig14_stable_halo.svg", #{ title: "Fig. 14: stable northern L2 halo (Earth-Moon), T = 9.504 d" }),
     plot_orbit(halo, "fig14_stable_halo_xz.svg", #{ plane: "xz", title: "Fig. 14: stable L2 halo, xz projection" }),
     plot_orbit(halo, "fig14_stable_halo_xy.svg", #{ plane: "xy", title: "Fig. 14: stable L2 halo, xy projection" }),
 ];
 print("wrote " + files);
 
-check("Fig. 14 period [d] (printed 9.504)", halo.period_days, 9.504, 0.0005);
-check("omega1 [rad/TU] (selection)", w[0], 1.2511, 0.00005);
-check("omega2 [rad/TU]", w[1], 0.7604, 0.00005);
-check("center modes", centers, 4, 0);
-check("omega1 at exactly 9.504 d", w_exact[0], 1.2516, 0.00005);
-check("orbit closes after one period [LU]", halo.closure, 0.0, 1e-10);
-let printed = [-0.01, 0.309, -0.005, 0.168, -0.002, 0.362];
-let tol = [0.005, 0.0005, 0.0005, 0.0005, 0.0005, 0.0005];
-for i in 0..6 {
-    check("Table 2 dx0[" + i + "] / alpha", dx0[i], printed[i], tol[i]);
-}
+// Paper checks, half a unit of the last printed digit.
+check("Fig. 14 period [d]", halo.period_days, 9.504, 0.0005);  // Sec. V text: "T = 9.504 days"
+check("omega2 [rad/TU]", w[1], 0.7604, 0.00005);               // Sec. V text (Fig. 15): "omega_2 = 0.7604"
+check("center modes", centers, 4, 0);                          // Sec. V text: "there are 4 center modes"
+check("Table 2 dx0[0] / alpha", dx0[0], -0.01, 0.005);    // Table 2, "Initial state": -0.01
+check("Table 2 dx0[1] / alpha", dx0[1], 0.309, 0.0005);   // Table 2, "Initial state": 0.309
+check("Table 2 dx0[2] / alpha", dx0[2], -0.005, 0.0005);  // Table 2, "Initial state": -0.005
+check("Table 2 dx0[3] / alpha", dx0[3], 0.168, 0.0005);   // Table 2, "Initial state": 0.168
+check("Table 2 dx0[4] / alpha", dx0[4], -0.002, 0.0005);  // Table 2, "Initial state": -0.002
+check("Table 2 dx0[5] / alpha", dx0[5], 0.362, 0.0005);   // Table 2, "Initial state": 0.362
+
+// Self-consistency: omega1 = 1.2511 is the selection input; 1.2516 at exactly 9.504 d is
+// REPRO.md's number, not the paper's.
+invariant("omega1 [rad/TU] (the selection input)", w[0], 1.2511, 0.00005);
+invariant("omega1 at exactly 9.504 d (REPRO.md)", w_exact[0], 1.2516, 0.00005);
+invariant("orbit closes after one period [LU]", halo.closure, 0.0, 1e-10);

@@ -7,7 +7,8 @@
 // backward; u = -R^-1 B_c^T K dc (Eq. 54). The paper gives no numbers for this; the checks
 // are the properties of the solution: the simulated cost (Eq. 53) equals the Riccati
 // prediction 1/2 dc0^T K(t0) dc0, the closed loop converges to the reference, and the
-// continuous control costs more velocity than the fuel-optimal impulsive plan.
+// continuous control costs more velocity than the fuel-optimal impulsive plan. These are
+// self-consistency checks: the paper prints no number for Eq. 52-55.
 //
 // Weights (units of c: km; of u: km/s^2; over two orbits T): Q = I / T km^-2 s^-1,
 // S = 100 I km^-2, R = 1e10 I (km/s^2)^-2 s^-1 -- the control term then weighs about as much
@@ -54,8 +55,8 @@ print(`int |u| dt = ${to_mps(l.delta_v)} m/s (LQR) vs ${to_mps(imp.total_dv)} m/
 
 let asym = 0.0;
 for i in 0..6 { for j in 0..6 { asym = max(asym, abs(k0[i][j] - k0[j][i])); } }
-check("Riccati K(t0) symmetric [relative]", asym / abs(k0[0][0]), 0.0, 1e-10);
-check("Riccati K(t0) positive: dc0^T K dc0 > 0", if l.predicted_cost > 0.0 { 1 } else { 0 }, 1, 0);
-check("simulated cost = 1/2 dc0^T K(t0) dc0 [relative]", (l.total_cost - l.predicted_cost) / l.predicted_cost, 0.0, 1e-6);
-check("closed loop converges: |dc(tf)| / |dc(t0)|", dc[dc.len() - 1].norm() / dc[0].norm(), 0.0, 1e-2);
-check("LQR velocity >= impulsive optimum", if l.delta_v >= imp.total_dv { 1 } else { 0 }, 1, 0);
+invariant("Riccati K(t0) symmetric [relative]", asym / abs(k0[0][0]), 0.0, 1e-10);
+invariant("Riccati K(t0) positive: dc0^T K dc0 > 0", if l.predicted_cost > 0.0 { 1 } else { 0 }, 1, 0);
+invariant("simulated cost = 1/2 dc0^T K(t0) dc0 [relative]", (l.total_cost - l.predicted_cost) / l.predicted_cost, 0.0, 1e-6);
+invariant("closed loop converges: |dc(tf)| / |dc(t0)|", dc[dc.len() - 1].norm() / dc[0].norm(), 0.0, 1e-2);
+invariant("LQR velocity >= impulsive optimum", if l.delta_v >= imp.total_dv { 1 } else { 0 }, 1, 0);

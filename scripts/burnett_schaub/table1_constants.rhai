@@ -25,10 +25,12 @@ let c_lin = modes.constants(x_lin);
 print(`linear map: ${c_lin}`);
 
 // Tolerances: half a unit of the last printed digit.
-check("Table 1 c1 [km]", c[0], 4.3, 0.05);
-check("Table 1 c2 [km]", c[1], 0.0, 0.05);
-check("Table 1 c3 [km]", c[2], 7.07, 0.005);
-check("Table 1 c4 [km]", c[3], 3.60, 0.005);
-check("Table 1 c5 [km]", c[4], 3.61, 0.005);
-check("Table 1 c6 [km]", c[5], -0.014, 0.0005);
-check("c6 of the linear element map [km]", c_lin[5], 0.0, 1e-6);
+check("Table 1 c1 [km]", c[0], 4.3, 0.05);       // Table 1, "Modal Constants": c = (4.3, ...)
+check("Table 1 c2 [km]", c[1], 0.0, 0.05);       // Table 1, "Modal Constants": c = (., 0.0, ...)
+check("Table 1 c3 [km]", c[2], 7.07, 0.005);     // Table 1, "Modal Constants": c = (., ., 7.07, ...)
+check("Table 1 c4 [km]", c[3], 3.60, 0.005);     // Table 1, "Modal Constants": c = (..., 3.60, ., .)
+check("Table 1 c5 [km]", c[4], 3.61, 0.005);     // Table 1, "Modal Constants": c = (..., 3.61, .)
+check("Table 1 c6 [km]", c[5], -0.014, 0.0005);  // Table 1, "Modal Constants": c = (..., -0.014)
+// The prose (Sec. IV.A: c6 != 0 only because delta a = 0 is the nonlinear no-drift condition)
+// restated on relmo's linear map: ~1e-9 km of central-difference remainder.
+invariant("c6 of the linear element map [km]", c_lin[5], 0.0, 1e-6);
