@@ -3,8 +3,12 @@
 // (star).
 //
 // Reading (REPRO.md): psi(tau) = P(tau mod T) eta(tau) (Eq. 40b, 41c, 41e): one period of the
-// STM serves the 240 orbits; eta is analytic. The modes are not normalised (unit-norm
-// eigenvectors, as in Table 2); the paper plots them at the km scale in LU.
+// STM serves the 240 orbits; eta is analytic. The modes are built from unit-norm eigenvectors
+// (as in Table 2); the paper says "the scale shown corresponds to relative motion on the km
+// scale, but is plotted in the dimensionless CR3BP length scale", so the figures draw
+// alpha psi_k with the tables' alpha = 5.2e-6 (c_k = alpha: a few km, in LU). Sampling: 200.03
+// samples per orbit (48007 over 240 orbits), so the samples do not fall on the same phases
+// of P(t) every orbit and each orbit is drawn as a curve, not a 50-gon.
 let em = cr3bp("earth-moon");
 let halo = em.halo(#{ l: 2, branch: "north", frequency: 1.2511 });
 let modes = halo.modes();
@@ -30,29 +34,23 @@ print("max |r(psi5)| [LU] over orbits 0-120: " + first5 + ", 120-240: " + second
 let v1 = modes.mode(1, 0.0);
 let d2 = modes.mode(2, orbits * T) - modes.mode(2, 0.0) - v1 * (orbits * T);
 
-// One mode's relative position (rotating frame, LU) at n + 1 times over [0, t_end].
-fn mode_path(modes, k, t_end, n) {
-    let pts = [];
-    for i in 0..=n {
-        let x = modes.mode(k, t_end * i / n);
-        pts.push([x[0], x[1], x[2]]);
-    }
-    pts
-}
+let alpha = 5.2e-6;
 let f = [];
 for k in [3, 5] {
-    let pts = mode_path(modes, k, orbits * T, 12000);
+    let tr = modes.mode_trajectory(k, #{ orbits: orbits, points: 48007 });
+    let xs = tr.x.map(|v| v * alpha); let ys = tr.y.map(|v| v * alpha); let zs = tr.z.map(|v| v * alpha);
     f.push(plot(#{ kind: "3d", file: "fig15_psi" + k + ".svg",
-        title: "Fig. 15: center mode psi" + k + ", stable L2 halo, 240 orbits",
-        x_label: "dx [LU]", y_label: "dy [LU]", z_label: "dz [LU]", equal: true,
-        series: [#{ label: "psi" + k + " (rotating frame)", points: pts, width: 1 }],
-        markers: [#{ label: "chief", points: [[0.0, 0.0, 0.0]], shape: "star", size: 9 },
-                  #{ label: "psi" + k + "(0)", points: [pts[0]], shape: "dot", color: "red" }] }));
+        title: "Fig. 15: center mode psi" + k + ", stable L2 halo (Earth-Moon), 240 orbits",
+        x_label: "x (rotating) [LU]", y_label: "y (rotating) [LU]", z_label: "z (rotating) [LU]", equal: true,
+        series: [#{ label: "alpha psi" + k + ", alpha = 5.2e-6", x: xs, y: ys, z: zs, width: 1 }],
+        markers: [#{ label: "chief", points: [[0.0, 0.0, 0.0]], shape: "star", size: 6 },
+                  #{ label: "psi" + k + "(0)", points: [[xs[0], ys[0], zs[0]]], shape: "dot", color: "red" }] }));
 }
 print("wrote " + f);
 
-check("omega1 [rad/TU]", modes.frequencies[0], 1.2511, 0.00005);
-check("omega2 [rad/TU]", modes.frequencies[1], 0.7604, 0.00005);
-check("psi3 bounded: max over orbits 120-240 / 0-120", second3 / first3, 1.0, 0.1);
-check("psi5 bounded: max over orbits 120-240 / 0-120", second5 / first5, 1.0, 0.1);
-check("drift mode after 240 orbits: psi2 - psi2(0) - 240 T v1", d2.norm(), 0.0, 1e-7);
+check("omega2 [rad/TU]", modes.frequencies[1], 0.7604, 0.00005);  // Sec. V text (Fig. 15): "omega_2 = 0.7604"
+// Self-consistency: omega1 is the selection input; boundedness and the drift identity.
+invariant("omega1 [rad/TU] (the selection input)", modes.frequencies[0], 1.2511, 0.00005);
+invariant("psi3 bounded: max over orbits 120-240 / 0-120", second3 / first3, 1.0, 0.1);
+invariant("psi5 bounded: max over orbits 120-240 / 0-120", second5 / first5, 1.0, 0.1);
+invariant("drift mode after 240 orbits: psi2 - psi2(0) - 240 T v1", d2.norm(), 0.0, 1e-7);
