@@ -28,23 +28,33 @@ print("chaser at apoapsis (LVLH, km): " + x0[0] * km + ", " + x0[1] * km + ", " 
 let back = nrho.elements(x0, 0.0);
 print("round trip: " + back);
 
-let run = g.natural(#{ from: el0, revs: 2, points: 2001 });
+// 40001 time-uniform samples resolve the perilune passages (where the relative motion is
+// fastest); Fig. 6 then keeps a sample only when it has moved 0.05 km from the last one kept
+// (or 1/400 of the run has passed), i.e. it is sampled by arc length, densely at perilune.
+let run = g.natural(#{ from: el0, revs: 2, points: 40001 });
 let t = run.t;
 let days_of = t.map(|x| x * em.tu / 86400.0);
 let q = run.states;
 let el = run.elements;
 
 // Fig. 5: the orbit in the rotating frame.
-print("wrote " + plot_orbit(nrho, "eb_fig05_nrho.svg", #{ title: "Fig. 5: L2 southern NRHO, T = " + nrho.period_days + " d" }));
+print("wrote " + plot_orbit(nrho, "eb_fig05_nrho.svg", #{ title: "Fig. 5: Earth-Moon L2 southern NRHO, T = 6.1 d" }));
 
 // Fig. 6: the relative trajectory in the LVLH frame (km), target at the origin.
 let qx = q.map(|s| s[0] * km);
 let qy = q.map(|s| s[1] * km);
 let qz = q.map(|s| s[2] * km);
+let fx = [qx[0]]; let fy = [qy[0]]; let fz = [qz[0]];
+let kept_at = 0;
+for i in 1..qx.len() {
+    let d = ((qx[i] - fx[fx.len() - 1]) ** 2 + (qy[i] - fy[fy.len() - 1]) ** 2 + (qz[i] - fz[fz.len() - 1]) ** 2).sqrt();
+    if d > 0.05 || i - kept_at >= 100 || i == qx.len() - 1 { fx.push(qx[i]); fy.push(qy[i]); fz.push(qz[i]); kept_at = i; }
+}
+print(`Fig. 6: ${fx.len()} of ${qx.len()} samples kept (arc-length sampling)`);
 print("wrote " + plot(#{ file: "eb_fig06_nrho_lvlh.svg", kind: "3d",
     title: "Fig. 6: chaser relative to the target, LVLH frame, two revolutions",
     x_label: "radial [km]", y_label: "along-track [km]", z_label: "cross-track [km]", equal: true,
-    series: [#{ label: "chaser", x: qx, y: qy, z: qz }],
+    series: [#{ label: "chaser", x: fx, y: fy, z: fz }],
     markers: [#{ label: "target", x: [0.0], y: [0.0], z: [0.0], shape: "dot", color: "red", size: 6 },
               #{ label: "start", x: [qx[0]], y: [qy[0]], z: [qz[0]], shape: "triangle" }] }));
 
@@ -87,9 +97,11 @@ let n = eps.len();
 let last = el[n - 1];
 print("after two revolutions: " + last);
 
-check("chaser starts 10 km from the target [km]", (x0[0] * x0[0] + x0[1] * x0[1] + x0[2] * x0[2]).sqrt() * km, 10.0, 1e-9);
-check("elements round trip at apoapsis: eps [km]", back.eps * km, 10.0, 1e-9);
-check("second sign check is round-off at apolune (|a . o_theta| < 1e-9)", if checks.a_dot_otheta.abs() < 1e-9 { 1 } else { 0 }, 1, 0);
-check("eps after two revolutions [km] (near-constant)", last.eps * km, 10.0, 0.5);
-check("theta after two revolutions [rad] (near-constant)", last.theta, 0.0, 0.1);
-check("largest eps excursion near a periapsis [fraction of T]", from_periapsis, 0.0, 0.02);
+// The paper prints no numbers for Fig. 6-8 (only the inputs, 6.1 d and 10 km, and prose):
+// self-consistency checks. "Near-constant" is read as within 1 % of eps0 and 0.01 rad.
+invariant("chaser starts 10 km from the target [km]", (x0[0] * x0[0] + x0[1] * x0[1] + x0[2] * x0[2]).sqrt() * km, 10.0, 1e-9);
+invariant("elements round trip at apoapsis: eps [km]", back.eps * km, 10.0, 1e-9);
+invariant("second sign check is round-off at apolune (|a . o_theta| < 1e-9; 1 = yes)", if checks.a_dot_otheta.abs() < 1e-9 { 1 } else { 0 }, 1, 0);
+invariant("eps after two revolutions [km] (near-constant)", last.eps * km, 10.0, 0.1);
+invariant("theta after two revolutions [rad] (near-constant)", last.theta, 0.0, 0.01);
+invariant("largest eps excursion near a periapsis [fraction of T]", from_periapsis, 0.0, 0.02);
