@@ -16,9 +16,10 @@ print(m.inverse() * vec([1, 2]));
 import "units" as u;
 print("150 m = " + u::m(150) + " km; five times: " + linspace(0, hours(1), 5));
 
-// Checks compare relmo with a paper's printed number; `relmo run` prints the table at the
-// end and exits 1 if any fails.
-check("pi from deg(180)", deg(180), 3.14159, 1e-5);
+// `check` compares relmo with a number printed in a paper (quote where, beside it);
+// `invariant` records a self-consistency check. `relmo run` prints both tables at the end
+// and exits 1 if any fails.
+invariant("pi from deg(180)", deg(180), 3.14159, 1e-5);
 
 // A Keplerian chief (Earth, two-body; add `j2: true` for J2) and the exact LVLH state of a
 // deputy whose elements differ slightly (the Burnett & Schaub Table 1 pair).
@@ -29,6 +30,10 @@ print("deputy in LVLH [km, km/s]: " + x0);
 // The linear state transition matrix over one orbit predicts the deputy to second order.
 let miss = (chief.stm(0, chief.period) * x0 - chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) }, chief.period)).norm();
 print("linear prediction after one orbit misses by " + miss + " km");
+// Its modal constants (B&S Eq. 26 normalisation, km).
+let c = chief.modes().constants(x0);
+print("modal constants: " + c);
+check("B&S Table 1 c3 [km]", c[2], 7.07, 0.005);  // B&S Table 1, "Modal Constants": c3 = 7.07
 
 // The Earth-Moon CR3BP (nondimensional: LU, TU) and the stable L2 halo of the papers.
 let em = cr3bp("earth-moon");
@@ -36,14 +41,14 @@ print(em);
 let halo0 = [1.070065584137696, 0, 0.201560570477268, 0, -0.186035812031924, 0];
 let period = 2.188611244561926;
 print("L2 at x = " + em.lpoint(2)[0] + " LU; halo period " + em.tu_to_days(period) + " d; Jacobi " + em.jacobi(halo0));
-check("halo closes after one period [LU]", (em.propagate(halo0, period) - vec(halo0)).norm(), 0.0, 1e-9);
+invariant("halo closes after one period [LU]", (em.propagate(halo0, period) - vec(halo0)).norm(), 0.0, 1e-9);
 
 // Plots are SVG files in the output folder (--out DIR, default out/).
 let states = em.trajectory(halo0, period, 300);
 let xs = states.map(|s| s[0]);
 let zs = states.map(|s| s[2]);
-let file = plot(#{ file: "tour_halo_xz.svg", title: "Stable northern L2 halo (T = 9.504 d)",
-    x_label: "x [LU]", y_label: "z [LU]", equal: true,
+let file = plot(#{ file: "tour_halo_xz.svg", title: "Stable northern Earth-Moon L2 halo (T = 9.504 d)",
+    x_label: "x (rotating) [LU]", y_label: "z (rotating) [LU]", equal: true,
     series: [#{ label: "halo", x: xs, y: zs }],
     markers: [#{ label: "L2", x: [em.lpoint(2)[0]], y: [0.0], shape: "x" },
               #{ label: "apolune (epoch)", x: [halo0[0]], y: [halo0[2]], shape: "dot" }] });
