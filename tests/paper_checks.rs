@@ -50,7 +50,8 @@ fn calls(src: &str, name: &str) -> Vec<Call> {
             i = skip_string(&bytes, i, &mut line);
             continue;
         }
-        let starts_word = i == 0 || !(bytes[i - 1].is_alphanumeric() || "_.".contains(bytes[i - 1]));
+        let starts_word =
+            i == 0 || !(bytes[i - 1].is_alphanumeric() || "_.".contains(bytes[i - 1]));
         let word: String = bytes[i..].iter().take(name.len()).collect();
         if starts_word && word == name && bytes.get(i + name.len()) == Some(&'(') {
             let start_line = line;
