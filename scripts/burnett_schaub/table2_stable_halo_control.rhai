@@ -116,13 +116,13 @@ check("Table 2: number of burns", plan.count, 3, 0);      // Table 2, "Maneuver 
 // On the stretched grid s = 1.00125 (see the header):
 check("Table 2 interval start (9 s T/16)", 9.0 * s * T / 16.0, 1.23, 0.005);  // Table 2, "Maneuver interval": 1.23
 check("Table 2 interval end (24 s T/16)", 24.0 * s * T / 16.0, 3.29, 0.005);  // Table 2, "Maneuver interval": 3.29
-check("Table 2 tau1 (s = 1.00125)", plan.burns[0].t, 1.37, 0.005);     // Table 2, "Maneuver times": tau_1 = 1.37
-check("Table 2 tau2 (s = 1.00125)", plan.burns[1].t, 2.876, 0.0005);   // Table 2, "Maneuver times": tau_2 = 2.876
-check("Table 2 tau3 (s = 1.00125)", plan.burns[2].t, 3.013, 0.0005);   // Table 2, "Maneuver times": tau_3 = 3.013
+check("Table 2 tau1", plan.burns[0].t, 1.37, 0.005);     // Table 2, "Maneuver times": tau_1 = 1.37
+check("Table 2 tau2", plan.burns[1].t, 2.876, 0.0005);   // Table 2, "Maneuver times": tau_2 = 2.876
+check("Table 2 tau3", plan.burns[2].t, 3.013, 0.0005);   // Table 2, "Maneuver times": tau_3 = 3.013
 
 // Self-consistency.
 // The printed components carry +-0.0005 each: 3 x sqrt(3) x 0.0005 on the sum of norms.
-invariant("total dv / alpha vs the sum of the printed |dv| (derived)", plan.total_dv / alpha, printed_total, 3.0 * sqrt(3.0) * 0.0005);
+invariant("Table 2 total dv / alpha vs the sum of the printed |dv| (derived)", plan.total_dv / alpha, printed_total, 3.0 * sqrt(3.0) * 0.0005);
 invariant("same burn count on the grid s = 1", plain.count, 3, 0);
 invariant("primal - dual [relative]", plan.gap, 0.0, 1e-6);
 invariant("linear model reaches c* [relative]", plan.target_error, 0.0, 1e-7);

@@ -114,7 +114,7 @@ check("Table 3 dv5[2] / alpha", d[4][2], 0.0005, 0.00005); // Table 3, "Resultin
 // Self-consistency.
 let printed_total = dvp.reduce(|a, v| a + vec(v).norm(), 0.0);
 // The printed components carry +-0.0005 each: 5 x sqrt(3) x 0.0005 on the sum of norms.
-invariant("total dv / alpha vs the sum of the printed |dv| (derived)", plan.total_dv / alpha, printed_total, 5.0 * sqrt(3.0) * 0.0005);
+invariant("Table 3 total dv / alpha vs the sum of the printed |dv| (derived)", plan.total_dv / alpha, printed_total, 5.0 * sqrt(3.0) * 0.0005);
 invariant("same burn count on the grid s = 1", plain.count, 5, 0);
 invariant("primal - dual [relative]", plan.gap, 0.0, 1e-6);
 invariant("linear model reaches c* [relative]", plan.target_error, 0.0, 1e-7);

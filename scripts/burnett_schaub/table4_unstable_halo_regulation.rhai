@@ -122,7 +122,7 @@ check("Table 4 dv6[2] / alpha", d[5][2], -0.004, 0.0005);   // Table 4, "Resulti
 // Self-consistency.
 let printed_total = dvp.reduce(|a, v| a + vec(v).norm(), 0.0);
 // The printed components carry +-0.0005 each: 6 x sqrt(3) x 0.0005 on the sum of norms.
-invariant("total dv / alpha vs the sum of the printed |dv| (derived)", plan.total_dv / alpha, printed_total, 6.0 * sqrt(3.0) * 0.0005);
+invariant("Table 4 total dv / alpha vs the sum of the printed |dv| (derived)", plan.total_dv / alpha, printed_total, 6.0 * sqrt(3.0) * 0.0005);
 invariant("same burn count on the grid s = 1", plain.count, 6, 0);
 invariant("primal - dual [relative]", plan.gap, 0.0, 1e-6);
 invariant("linear model reaches c* = 0 [|c_final| / |dc*|]", plan.target_error, 0.0, 1e-7);
