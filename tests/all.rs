@@ -21,6 +21,7 @@ mod kepler_chiefs;
 mod kepler_core;
 mod kepler_modes;
 mod no_silent_nan;
+mod paper_checks;
 mod plot;
 mod prelude;
 mod roe_modes;

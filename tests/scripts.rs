@@ -1,19 +1,22 @@
 //! Every script in `scripts/` is its own test (they run in parallel and fail by name): `relmo run`
-//! into a scratch folder exits 0 and every row of its closing check table is within tolerance.
+//! into a scratch folder exits 0 and every row of its closing check tables (paper and
+//! self-consistency) is within tolerance.
 //! `every_script_has_a_test` fails when a script is added without a line below.
 
 use crate::common::scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// One row of the check table: its label and whether it passed.
+/// One row of a check table: its label, whether it passed, and whether it is a paper row
+/// (`check`) or a self-consistency row (`invariant`).
 struct Row {
     label: String,
     ok: bool,
+    paper: bool,
 }
 
-/// Run `scripts/<path>` and return its check table, asserting success and that every row and
-/// the summary line agree.
+/// Run `scripts/<path>` and return the rows of its check tables, asserting success and that
+/// every row and each table's summary line agree.
 fn run(path: &str) -> Vec<Row> {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(path);
     let out_dir = scratch("script");
@@ -27,41 +30,54 @@ fn run(path: &str) -> Vec<Row> {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let report = || format!("{path}:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "{path} failed ({}):\n{}", out.status, report());
-    let rows = check_table(&stdout).unwrap_or_else(|| panic!("no check table:\n{}", report()));
+    let mut rows = Vec::new();
+    for (expected, tally, paper) in
+        [("paper", "paper checks", true), ("expected", "self-consistency checks", false)]
+    {
+        let Some(table) = check_table(&stdout, expected, tally) else { continue };
+        let summary = format!("{tally}: {0} of {0} within tolerance", table.len());
+        assert!(stdout.lines().any(|l| l == summary), "no line `{summary}`:\n{}", report());
+        rows.extend(table.into_iter().map(|(label, ok)| Row { label, ok, paper }));
+    }
     assert!(!rows.is_empty(), "no checks:\n{}", report());
     let failed: Vec<&str> = rows.iter().filter(|r| !r.ok).map(|r| r.label.as_str()).collect();
     assert!(failed.is_empty(), "failed checks {failed:?}:\n{}", report());
-    let summary = format!("checks: {0} of {0} within tolerance", rows.len());
-    assert!(stdout.lines().any(|l| l == summary), "no line `{summary}`:\n{}", report());
     rows
 }
 
-/// The rows between the table's `label | paper | ...` header and its `checks:` summary.
-fn check_table(stdout: &str) -> Option<Vec<Row>> {
+/// The (label, ok) rows between a table's `label | <expected> | ...` header and its
+/// `<tally>: ` summary.
+fn check_table(stdout: &str, expected: &str, tally: &str) -> Option<Vec<(String, bool)>> {
     let cells = |l: &str| l.split(" | ").map(str::trim).map(String::from).collect::<Vec<_>>();
     let mut lines = stdout
         .lines()
-        .skip_while(|l| cells(l)[..] != ["label", "paper", "relmo", "|diff|", "tol", "ok"]);
+        .skip_while(|l| cells(l)[..] != ["label", expected, "relmo", "|diff|", "tol", "ok"]);
     lines.next()?;
     lines.next()?; // the rule
+    let end = format!("{tally}: ");
     let rows = lines
-        .take_while(|l| !l.starts_with("checks: "))
+        .take_while(|l| !l.starts_with(&end))
         .map(|l| {
             let c = cells(l);
-            Row { label: c[0].clone(), ok: c.last().is_some_and(|x| x == "ok") }
+            (c[0].clone(), c.last().is_some_and(|x| x == "ok"))
         })
         .collect();
     Some(rows)
 }
 
-/// B&S Tables 2-4: a row for every burn time tau_k, the total and the number of burns.
+/// B&S Tables 2-4: a paper row for every burn time tau_k and for the number of burns; the
+/// total is derived from the printed vectors, so it is a self-consistency row.
 fn burn_table(rows: &[Row], table: &str, burns: usize) {
-    let has = |label: &str| rows.iter().any(|r| r.label == label);
+    let paper = |label: &str| rows.iter().any(|r| r.paper && r.label == label);
     for k in 1..=burns {
-        assert!(has(&format!("{table} tau{k}")), "no row `{table} tau{k}`");
+        assert!(paper(&format!("{table} tau{k}")), "no paper row `{table} tau{k}`");
     }
-    assert!(has(&format!("{table} total dv / alpha")), "no row `{table} total dv / alpha`");
-    assert!(has(&format!("{table}: number of burns")), "no row `{table}: number of burns`");
+    let total = format!("{table} total dv / alpha");
+    assert!(
+        rows.iter().any(|r| !r.paper && r.label.starts_with(&total)),
+        "no self-consistency row `{total}...`"
+    );
+    assert!(paper(&format!("{table}: number of burns")), "no paper row `{table}: number of burns`");
 }
 
 macro_rules! script_tests {
