@@ -30,8 +30,9 @@ print("deputy in LVLH [km, km/s]: " + x0);
 // The linear state transition matrix over one orbit predicts the deputy to second order.
 let miss = (chief.stm(0, chief.period) * x0 - chief.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) }, chief.period)).norm();
 print("linear prediction after one orbit misses by " + miss + " km");
-// Its modal constants (B&S Eq. 26 normalisation, km).
-let c = chief.modes().constants(x0);
+// Its modal constants in the B&S spherical modes (Eq. 26 normalisation, km; the default
+// Kepler modes are the ROE ones).
+let c = chief.modes("spherical").constants(x0);
 print("modal constants: " + c);
 check("B&S Table 1 c3 [km]", c[2], 7.07, 0.005);  // B&S Table 1, "Modal Constants": c3 = 7.07
 

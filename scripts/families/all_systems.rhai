@@ -29,11 +29,11 @@ for name in systems {
         print(`    first member T = ${p[0]} d, amplitude ${a[0]} km; last T = ${p[n - 1]} d, amplitude ${a[n - 1]} km, closest approach to P2 ${f.perilunes[n - 1]} km`);
     }
     print("  wrote " + plot_family(h2, `${name}_l2_halo_family.svg`, #{}));
-    check(`${name} L1 halo family reaches its natural end (1 = yes)`, yes.call(h1.complete), 1, 0);
-    check(`${name} L2 halo family reaches its natural end (1 = yes)`, yes.call(h2.complete), 1, 0);
-    check(`${name} DRO family reaches its natural end (1 = yes)`, yes.call(d.complete), 1, 0);
-    check(`${name} L1 halo family starts where a stability index is +1`, at_one.call(h1.stability[0]), 0.0, 1e-6);
-    check(`${name} L2 halo family starts where a stability index is +1`, at_one.call(h2.stability[0]), 0.0, 1e-6);
+    invariant(`${name} L1 halo family reaches its natural end (1 = yes)`, yes.call(h1.complete), 1, 0);
+    invariant(`${name} L2 halo family reaches its natural end (1 = yes)`, yes.call(h2.complete), 1, 0);
+    invariant(`${name} DRO family reaches its natural end (1 = yes)`, yes.call(d.complete), 1, 0);
+    invariant(`${name} L1 halo family starts where a stability index is +1`, at_one.call(h1.stability[0]), 0.0, 1e-6);
+    invariant(`${name} L2 halo family starts where a stability index is +1`, at_one.call(h2.stability[0]), 0.0, 1e-6);
 }
 
 // Sun-Earth L2 northern halo, JPL catalogue orbit 1197: the family member at the catalogue's
@@ -51,10 +51,11 @@ let half = tr[1];
 let start = tr[0];
 let pick = if (half[0] - jpl.x0).abs() < (start[0] - jpl.x0).abs() { half } else { start };
 print(`crossing compared: ${pick}`);
-check("Sun-Earth L2N halo (JPL 1197): period at the catalogue's C [TU]", o.period, jpl.period_tu, 1e-9);
-check("Sun-Earth L2N halo (JPL 1197): x0 [LU]", pick[0], jpl.x0, 1e-9);
-check("Sun-Earth L2N halo (JPL 1197): z0 [LU]", pick[2], jpl.z0, 1e-9);
-check("Sun-Earth L2N halo (JPL 1197): vy0 [LU/TU]", pick[4], jpl.vy0, 1e-9);
+// published: JPL Three-Body Periodic Orbits catalogue, Sun-Earth L2N halo 1197 (values in `jpl` above)
+check("Sun-Earth L2N halo (JPL 1197): period at the catalogue's C [TU]", o.period, 3.0803024932763416, 1e-9);  // published: T = 3.0803024932763416
+check("Sun-Earth L2N halo (JPL 1197): x0 [LU]", pick[0], 1.0110059685997803, 1e-9);  // published: x0 = 1.0110059685997803
+check("Sun-Earth L2N halo (JPL 1197): z0 [LU]", pick[2], 4.5638537751076817e-3, 1e-9);  // published: z0 = 4.5638537751076817e-3
+check("Sun-Earth L2N halo (JPL 1197): vy0 [LU/TU]", pick[4], -1.1344790710813389e-2, 1e-9);  // published: vy0 = -1.1344790710813389e-2
 // The catalogue state itself is periodic in this model.
 let x = vec([jpl.x0, 0.0, jpl.z0, 0.0, jpl.vy0, 0.0]);
-check("Sun-Earth L2N halo (JPL 1197): catalogue state closes after T [LU]", norm(se.propagate(x, jpl.period_tu) - x), 0.0, 1e-8);
+invariant("Sun-Earth L2N halo (JPL 1197): catalogue state closes after T [LU]", norm(se.propagate(x, jpl.period_tu) - x), 0.0, 1e-8);

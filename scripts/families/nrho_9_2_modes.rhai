@@ -69,20 +69,20 @@ let applied = plan.apply(em, nrho.state0, #{ from: 0.0, to: 2.0 * T, points: 400
 print(`plan applied in the nonlinear CR3BP over two periods: final position residual ${applied.position_residual * LU} km`);
 let cf = plan.c_final.to_array();
 
-check("9:2 member at Zimovan-Spreen's T: x0 [LU]", ref.state0[0], spreen.x0, 1e-5);
-check("9:2 member at Zimovan-Spreen's T: z0 [LU]", ref.state0[2], spreen.z0, 1e-5);
-check("9:2 member at Zimovan-Spreen's T: vy0 [LU/TU]", ref.state0[4], spreen.vy0, 1e-5);
-check("9:2 member at Zimovan-Spreen's T: C", ref.jacobi, spreen.jacobi, 1e-5);
-check("9:2 NRHO closes after one period [LU]", nrho.closure, 0.0, 1e-10);
-check("flip pair: two negative real multipliers", flips.len(), 2, 0);
-check("flip pair: lambda_s lambda_u = 1", flips[0] * flips[1], 1.0, 1e-8);
-check("stability index of the flip pair (lambda + 1/lambda)/2", nrho.stability[0], 0.5 * (lu + 1.0 / lu), 1e-8);
-check("unstable flip mode: psi(T) = lambda_u psi(0)", norm(vT - lu * v0) / norm(lu * v0), 0.0, 1e-8);
-check("unstable flip mode: psi(T) = M psi(0) (monodromy from a full propagation)", norm(vT - M * v0) / norm(M * v0), 0.0, 1e-8);
-check("Psi(2T) = M^2 Psi(0), largest relative column error (P periodic over 2T)", rel2, 0.0, 1e-8);
+check("9:2 member at Zimovan-Spreen's T: x0 [LU]", ref.state0[0], 1.02134, 1e-5);  // published: Zimovan-Spreen 2021 pp. 245-246, x0 = 1.02134
+check("9:2 member at Zimovan-Spreen's T: z0 [LU]", ref.state0[2], -0.18162, 1e-5);  // published: Zimovan-Spreen 2021 pp. 245-246, z0 = -0.18162
+check("9:2 member at Zimovan-Spreen's T: vy0 [LU/TU]", ref.state0[4], -0.10176, 1e-5);  // published: Zimovan-Spreen 2021 pp. 245-246, vy0 = -0.10176
+check("9:2 member at Zimovan-Spreen's T: C", ref.jacobi, 3.04719, 1e-5);  // published: Zimovan-Spreen 2021 pp. 245-246, jacobi = 3.04719
+invariant("9:2 NRHO closes after one period [LU]", nrho.closure, 0.0, 1e-10);
+invariant("flip pair: two negative real multipliers", flips.len(), 2, 0);
+invariant("flip pair: lambda_s lambda_u = 1", flips[0] * flips[1], 1.0, 1e-8);
+invariant("stability index of the flip pair (lambda + 1/lambda)/2", nrho.stability[0], 0.5 * (lu + 1.0 / lu), 1e-8);
+invariant("unstable flip mode: psi(T) = lambda_u psi(0)", norm(vT - lu * v0) / norm(lu * v0), 0.0, 1e-8);
+invariant("unstable flip mode: psi(T) = M psi(0) (monodromy from a full propagation)", norm(vT - M * v0) / norm(M * v0), 0.0, 1e-8);
+invariant("Psi(2T) = M^2 Psi(0), largest relative column error (P periodic over 2T)", rel2, 0.0, 1e-8);
 // Second order in the offset: the error is of the order |dx|^2 / (perilune radius) times the
 // growth over the period; 1 km^2 / 3250 km x |lambda_u| = 7e-4 km; the tolerance is 10 x that.
-check("1 km deputy: linear vs nonlinear after T [km]", lin_err, 0.0, 10.0 * lu.abs() / nrho.perilune);
-check("plan applied in the nonlinear CR3BP: |nonlinear - linear| after 2T [km]", applied.position_residual * LU, 0.0, 10.0 * lu.abs() / nrho.perilune);
-check("plan removes the unstable constant (linear)", cf[ku - 1] * LU, 0.0, 1e-9);
-check("plan: final constants meet the target (relative)", plan.target_error, 0.0, 1e-6);
+invariant("1 km deputy: linear vs nonlinear after T [km]", lin_err, 0.0, 10.0 * lu.abs() / nrho.perilune);
+invariant("plan applied in the nonlinear CR3BP: |nonlinear - linear| after 2T [km]", applied.position_residual * LU, 0.0, 10.0 * lu.abs() / nrho.perilune);
+invariant("plan removes the unstable constant (linear)", cf[ku - 1] * LU, 0.0, 1e-9);
+invariant("plan: final constants meet the target (relative)", plan.target_error, 0.0, 1e-6);

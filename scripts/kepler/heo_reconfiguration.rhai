@@ -40,9 +40,9 @@ let after = chief.propagate(x_end, #{ from: t_end, to: t_end + 3.0 * T, points: 
 let drift = norm(after.states[3] - after.states[0]) / 3.0;
 print(`nonlinear drift after the reconfiguration: ${drift * 1000.0} m per orbit (before: ${norm(free.last - x0) * 1000.0} m)`);
 
-check("largest capped burn / cap", worst, 1.0, 1e-6);
-check("nonlinear - linear end position [km] (100 m deputy: second order)", a.position_residual, 0.0, 0.002);
-check("nonlinear drift per orbit after the burns [km]", drift, 0.0, 0.002);
+invariant("largest capped burn / cap", worst, 1.0, 1e-6);
+invariant("nonlinear - linear end position [km] (100 m deputy: second order)", a.position_residual, 0.0, 0.002);
+invariant("nonlinear drift per orbit after the burns [km]", drift, 0.0, 0.002);
 
 let lx = []; let ly = []; let nx = []; let ny = [];
 for s in a.linear { lx.push(s[0]); ly.push(s[1]); }

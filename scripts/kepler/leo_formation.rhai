@@ -57,10 +57,10 @@ print(`along-track drift per orbit: two-body ${drift_tb * 1000.0} m, J2 ${drift_
 print(`J2 - two-body after 10 orbits: ${norm(j2.last - tb.last) * 1000.0} m`);
 
 // Second-order effects of a 1 km formation at a = 6878 km: (1 km)^2 / a = 0.15 m per radian.
-check("min radial/cross-track distance over 10 orbits, two-body [km] vs the 0.5 km design", rn_tb, 0.5, 0.01);
-check("min radial/cross-track distance over 10 orbits, J2 [km] vs the 0.5 km design", rn_j2, 0.5, 0.05);
-check("max |Psi(t) c - propagate| over 10 orbits, two-body [km] (second order)", err, 0.0, 0.001);
-check("nonlinear along-track drift per orbit, two-body [km] (drift-free design)", drift_tb, 0.0, 1e-4);
+invariant("min radial/cross-track distance over 10 orbits, two-body [km] vs the 0.5 km design", rn_tb, 0.5, 0.01);
+invariant("min radial/cross-track distance over 10 orbits, J2 [km] vs the 0.5 km design", rn_j2, 0.5, 0.05);
+invariant("max |Psi(t) c - propagate| over 10 orbits, two-body [km] (second order)", err, 0.0, 0.001);
+invariant("nonlinear along-track drift per orbit, two-body [km] (drift-free design)", drift_tb, 0.0, 1e-4);
 
 plot(#{ file: "leo_formation_yx.svg", title: "LEO passive-safety ellipse, 10 orbits (f0 = 0, ROE modes)",
         x_label: "y along-track [km]", y_label: "x radial [km]", equal: true,

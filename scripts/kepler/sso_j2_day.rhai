@@ -34,9 +34,9 @@ print(`spherical modes at f0 = 90 deg: max |c_i(t) - c_i(t0)| = ${sph.max_abs_ch
 
 // References: the relative distance (an invariant scale of the formation) and the nonlinear
 // truth.
-check("max |dc| over one day (Eq. 30, ROE) / max relative distance (in [0, 1])", dl / rho, 0.5, 0.5);
-check("max |dc| over one day (truth, ROE) / max relative distance (in [0, 1])", dt / rho, 0.5, 0.5);
-check("Eq. 30 vs truth: max |dc| difference [km]", (dl - dt).abs(), 0.0, 0.1);
+invariant("max |dc| over one day (Eq. 30, ROE) / max relative distance (in [0, 1])", dl / rho, 0.5, 0.5);
+invariant("max |dc| over one day (truth, ROE) / max relative distance (in [0, 1])", dt / rho, 0.5, 0.5);
+invariant("Eq. 30 vs truth: max |dc| difference [km]", (dl - dt).abs(), 0.0, 0.1);
 
 let t_h = lin.t.map(|t| t / 3600.0);
 let series = [];
