@@ -54,7 +54,10 @@ fn assert_error(code: &str, words: &[&str]) {
 
 #[test]
 fn a_non_finite_result_is_an_error_naming_the_function_and_the_place() {
-    assert_error("vec([1e308, 1e308]).norm()", &["norm: the result is not finite: result = inf"]);
+    assert_error(
+        "vec([1e308, 1e308]).norm()",
+        &["norm: the result is not finite: result = inf"],
+    );
     assert_error("(c0 * 1e308) * 1e308", &["`*`: the result is not finite: result["]);
     assert_error("days(1e305)", &["days: the result is not finite"]);
     // The same functions return ordinary values when they can.
@@ -127,4 +130,27 @@ fn inverses_are_judged_by_conditioning_not_by_scale() {
     for code in ["identity(2) / INF", "identity(2) / 0", "vec([1, 2]) / 0.0", "vec([1, 2]) / INF"] {
         assert_error(code, &["divisor must be finite and nonzero"]);
     }
+}
+
+#[test]
+fn chiefs_whose_period_overflows_or_whose_angles_are_absurd_are_refused() {
+    let k = |extra: &str| {
+        let a = if extra.starts_with("a:") { "" } else { "a: 8600.0," };
+        format!("kepler(#{{ {a} e: 0.2, i: 0.3, f: 0.0, {extra} }})")
+    };
+    assert_error(&k("a: 1e308"), &["semi-major axis", "period inf s", "finite and nonzero"]);
+    assert_error(&k("a: 1e-308"), &["semi-major axis", "mean motion inf rad/s"]);
+    assert_error(&k("raan: 1e308"), &["raan = 1e308 rad is beyond +-1e7 rad"]);
+    assert_error(&k("argp: -2e7"), &["argp = -2e7 rad"]);
+    // Large but meaningful values still build: a geostationary-graveyard 1e6 km orbit and an
+    // angle of a thousand turns, whose period and state are those of the wrapped angle.
+    let t = value(&format!("{}.period", k("a: 1e6")));
+    let expect = std::f64::consts::TAU * (1e18_f64 / 398600.4418).sqrt();
+    assert!((t.parse::<f64>().unwrap() / expect - 1.0).abs() < 1e-12, "{t} vs {expect}");
+    let d = value(&format!(
+        "let a = {}; let b = {}; (a.state0 - b.state0).norm()",
+        k("raan: 0.5 + deg(360000.0)"),
+        k("raan: 0.5")
+    ));
+    assert!(d.parse::<f64>().unwrap() < 1e-6, "{d}");
 }

@@ -88,13 +88,32 @@ impl KeplerChief {
                 format!("its mu = {} is not the body's {mu}", gravity.mu()),
             ));
         }
+        // a^3 overflows (a = 1e308: n = 0, period inf) or underflows (a = 1e-308: n = inf).
+        let n = el.mean_motion(mu);
+        let period = el.period(mu);
+        if !(n.is_finite() && n > 0.0 && period.is_finite() && period > 0.0) {
+            return Err(Error::invalid(
+                "semi-major axis",
+                format!(
+                    "a = {:e} km about mu = {mu:e} km^3/s^2 gives the mean motion {n:e} rad/s \
+                     and the period {period:e} s: both must be finite and nonzero",
+                    el.a
+                ),
+            ));
+        }
         let p = el.semi_latus_rectum();
+        if !(mu * p).sqrt().is_finite() {
+            return Err(Error::invalid(
+                "semi-major axis",
+                format!("the angular momentum sqrt(mu p) of a = {:e} km overflows", el.a),
+            ));
+        }
         Ok(KeplerChief {
             elements: el,
             body,
             gravity,
             t0,
-            n: el.mean_motion(mu),
+            n,
             p,
             h: (mu * p).sqrt(),
             m0: el.mean_anomaly(),

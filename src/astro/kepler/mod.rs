@@ -19,6 +19,10 @@ pub const CIRCULAR_TOL: f64 = 1e-11;
 pub const EQUATORIAL_TOL: f64 = 1e-11;
 /// Iteration limit of [`solve_kepler`].
 pub const KEPLER_MAX_ITER: usize = 50;
+/// The largest |angle| (rad) an element set accepts. Past it a double resolves an angle to
+/// worse than ~1e-9 rad (a centimetre on a 10 000 km orbit); 1e7 rad still holds the true
+/// anomaly unwrapped over the 1e6 periods a time argument may span.
+pub const MAX_ANGLE: f64 = 1e7;
 
 /// Classical orbital elements of a closed (elliptic or circular) orbit.
 ///
@@ -41,7 +45,8 @@ pub struct Elements {
 }
 
 impl Elements {
-    /// Validating constructor: every field finite, a > 0, 0 <= e < 1, 0 <= i <= pi.
+    /// Validating constructor: every field finite, a > 0, 0 <= e < 1, 0 <= i <= pi, the
+    /// periapsis a (1 - e) above zero and every angle within [`MAX_ANGLE`].
     pub fn new(a: f64, e: f64, i: f64, raan: f64, argp: f64, f: f64) -> Result<Self> {
         require_finite("semi-major axis", a)?;
         require_finite("eccentricity", e)?;
@@ -56,6 +61,27 @@ impl Elements {
             ));
         }
         check_eccentricity(e)?;
+        if a * (1.0 - e) <= 0.0 || a * (1.0 - e * e) <= 0.0 {
+            return Err(Error::invalid(
+                "semi-major axis",
+                format!("the periapsis a (1 - e) of a = {a:e} km, e = {e} rounds to zero"),
+            ));
+        }
+        for (name, what, x) in [
+            ("right ascension of the ascending node", "raan", raan),
+            ("argument of periapsis", "argp", argp),
+            ("true anomaly", "f", f),
+        ] {
+            if x.abs() > MAX_ANGLE {
+                return Err(Error::invalid(
+                    name,
+                    format!(
+                        "{what} = {x:e} rad is beyond +-{MAX_ANGLE:e} rad, where a double no \
+                         longer resolves the angle"
+                    ),
+                ));
+            }
+        }
         if !(0.0..=PI).contains(&i) {
             return Err(Error::invalid(
                 "inclination",
