@@ -154,3 +154,52 @@ fn chiefs_whose_period_overflows_or_whose_angles_are_absurd_are_refused() {
     ));
     assert!(d.parse::<f64>().unwrap() < 1e-6, "{d}");
 }
+
+#[test]
+fn chief_and_plan_times_past_a_million_periods_are_refused() {
+    let words = ["more than 1e6 periods", "from the epoch"];
+    assert_error("ch.state_at(1e300)", &["state_at: t = 1e300 s"]);
+    assert_error("ch.deputy(#{ de: 0.001 }, 1e308)", &["deputy: t = 1e308 s"]);
+    assert_error("ch.stm(0, 1e308)", &["stm: t = 1e308 s"]);
+    assert_error("ch.stm(-1e300, 0)", &["stm: t0 = -1e300 s"]);
+    assert_error("propagate(ch, x0, #{ to: 1e300 })", &["option `to` = 1e300 s"]);
+    let plan = "let p = m.two_burn(c0, c0 + [0, 0, 0, 0, 0.01, 0], 1000.0, 5000.0);";
+    assert_error(&format!("{plan} p.apply(ch, #{{ to: 1e308 }})"), &["option `to` = 1e308 s"]);
+    assert_error("m.two_burn(c0, c0, 0.0, 1e300)", &["t2 = 1e300 s"]);
+    for code in ["ch.state_at(1e300)", "m.two_burn(c0, c0, 0.0, 1e300)"] {
+        assert_error(code, &words);
+    }
+    // Within the span the answers are ordinary: a whole number of periods returns the epoch.
+    let d = value("(ch.state_at(1000.0 * ch.period) - ch.state0).norm()");
+    assert!(d.parse::<f64>().unwrap() < 1e-4, "{d} km after 1000 periods");
+}
+
+#[test]
+fn absurd_targets_and_overflowing_spans_are_refused_by_the_planners() {
+    let big = "[1e200, 0, 0, 0, 0, 0]";
+    let span = "#{ from: 0.0, to: 10000.0, points: 20 }";
+    assert_error(&format!("m.plan_impulsive(c0, {big}, {span})"), &["c_target[0] = 1e200"]);
+    assert_error("m.two_burn(c0, [1e300, 0, 0, 0, 0, 0], 1000.0, 5000.0)", &["beyond +-1e12"]);
+    assert_error("m.two_burn(c0 * 1e13, c0, 1000.0, 5000.0)", &["c0["]);
+    assert_error(
+        "m.plan_impulsive(c0, c0, #{ from: -1e308, to: 1e308, points: 20 })",
+        &["the span to - from of from = -1e308 and to = 1e308 overflows"],
+    );
+    assert_error("m.plan_impulsive(c0, c0, #{ from: 0.0, to: 1e300, points: 20 })", &["1e6"]);
+}
+
+#[test]
+fn singular_pairs_of_a_two_burn_scan_are_listed_apart() {
+    // t2 - t1 one period: the position rows of the STM lose rank (B&S Section III.C).
+    let scan = "let ms = ch.modes(\"spherical\"); let ct = [0.0, 0.0, 0.0, 0.0, 3.61, 0.0];
+        let s = ms.two_burn_scan(c0, ct, #{ times: [1000.0, 1000.0 + ch.period, 2500.0] });";
+    assert_eq!(value(&format!("{scan} s.total_dv.len()")), "2");
+    assert_eq!(value(&format!("{scan} s.singular.len()")), "1");
+    let t2 = value(&format!("{scan} s.singular[0].t2 - s.singular[0].t1 - ch.period"));
+    assert!(t2.parse::<f64>().unwrap().abs() < 1e-9, "{t2}");
+    // The best pair is a finite solve, equal to two_burn at its times.
+    let best = value(&format!(
+        "{scan} ms.two_burn(c0, ct, s.best.t1, s.best.t2).total_dv - s.best.total_dv"
+    ));
+    assert!(best.parse::<f64>().unwrap().abs() < 1e-12, "{best}");
+}

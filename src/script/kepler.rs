@@ -2,7 +2,7 @@
 //! exact deputies from element differences, and the LVLH linear STM.
 
 use super::checks::fmt_num;
-use super::convert::{finite, floats, Matrix, Vector};
+use super::convert::{floats, Matrix, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::modes::Modes;
 use super::options::Options;
@@ -187,10 +187,22 @@ const PROPAGATE_DOC: &str = "Nonlinear relative motion of a deputy from its LVLH
     Phi(t, from) about the true chief), last (the final state), x, y, z, xdot, ydot, zdot \
     (columns for plot) }.";
 
+/// A time argument of the chief: finite and within [`super::finite::MAX_PERIODS`] periods of
+/// its epoch (as the modes' times).
+pub fn chief_time(c: &KeplerChief, value: &Dynamic, what: &str) -> RhaiResult<f64> {
+    super::finite::time(value, what, c.t0, c.elements.period(c.body.mu), "s")
+}
+
+/// [`chief_time`] for a number already read (an option's value).
+pub fn chief_near_epoch(c: &KeplerChief, t: f64, what: &str) -> RhaiResult<f64> {
+    super::finite::near_epoch(t, what, c.t0, c.elements.period(c.body.mu), "s")
+}
+
 fn propagate_span(chief: &KeplerChief, x0: &Dynamic, map: &Map) -> RhaiResult<Map> {
     let o = Options::new(map, &PROPAGATE_KEYS)?;
-    let from = o.number_or("from", 0.0)?;
-    let to = finite(o.require("to", "(the end time in s, e.g. to: 10 * chief.period)")?, "to")?;
+    let from = chief_near_epoch(chief, o.number_or("from", 0.0)?, "option `from`")?;
+    let to = o.require("to", "(the end time in s, e.g. to: 10 * chief.period)")?;
+    let to = chief_time(chief, to, "option `to`")?;
     let points = o.count("points", 400, PROPAGATE_POINTS)?;
     let x0 = super::modes::six(x0, "x0")?;
     let motion = chief.relative_motion(&x0, from, to, points).script()?;
@@ -307,7 +319,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         ["chief: Kepler", "t: float", "Vec"],
         "Inertial chief state t seconds after the epoch (Kepler's equation, or DOP853 with J2).",
         |c: &mut KeplerChief, t: Dynamic| {
-            c.state_at(finite(&t, "t")?).script().map(Vector::from)
+            c.state_at(chief_time(c, &t, "t")?).script().map(Vector::from)
         }
     );
     reg!(
@@ -329,7 +341,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         (two-body or J2).",
         |c: &mut KeplerChief, delta: Map, t: Dynamic| {
             let d = delta_from(&delta)?;
-            let t = finite(&t, "t")?;
+            let t = chief_time(c, &t, "t")?;
             oe_diff::truth(c, &d, t)
                 .and_then(|truth| truth.relative_at(t))
                 .script()
@@ -351,7 +363,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         (s), in the chief's gravity: #{ t, state (Vec, LVLH at t), stm (Mat, the linear STM \
         Phi(t, 0)) } (the sampled form: propagate(chief, x0, #{ from, to, points })).",
         |c: &mut KeplerChief, x0: Dynamic, t: Dynamic| {
-            let t = finite(&t, "t")?;
+            let t = chief_time(c, &t, "t")?;
             let x0 = super::modes::six(&x0, "x0")?;
             let motion = c.relative_motion(&x0, 0.0, t, 2).script()?;
             let mut m = Map::new();
@@ -368,7 +380,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "The LVLH linear state transition matrix Phi(t, t0) of relative motion about this chief \
         (with J2 if the chief has it).",
         |c: &mut KeplerChief, t0: Dynamic, t: Dynamic| {
-            let (t0, t) = (finite(&t0, "t0")?, finite(&t, "t")?);
+            let (t0, t) = (chief_time(c, &t0, "t0")?, chief_time(c, &t, "t")?);
             let chief0 = c.state_at(t0).script()?;
             let stm =
                 propagate_lvlh_stm(&c.gravity, t0, &chief0, t, &IntegrationOptions::default())

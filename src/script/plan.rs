@@ -5,7 +5,7 @@
 use super::checks::fmt_num;
 use super::convert::{finite, floats, vector, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
-use super::finite::finite_components;
+use super::finite::{finite_components, near_epoch};
 use super::modes::{six, BuiltFor, Modes};
 use super::options::{Options, POINTS};
 use super::session::Session;
@@ -190,7 +190,24 @@ fn candidates(o: &Options) -> RhaiResult<Vec<f64>> {
         super::limits::at_most("times", times.len(), super::limits::MAX_CANDIDATES, "times")?;
         return Ok(times);
     }
-    grid(o.number("from")?, o.number("to")?, o.count("points", 100, POINTS)?).script()
+    let (from, to) = (o.number("from")?, o.number("to")?);
+    if !(to - from).is_finite() {
+        return Err(runtime_error(format!(
+            "the span to - from of from = {} and to = {} overflows",
+            fmt_num(from),
+            fmt_num(to)
+        )));
+    }
+    grid(from, to, o.count("points", 100, POINTS)?).script()
+}
+
+/// Candidate times of `modes`, each within [`super::finite::MAX_PERIODS`] periods of the epoch.
+fn modes_candidates(m: &Modes, o: &Options) -> RhaiResult<Vec<f64>> {
+    let times = candidates(o)?;
+    for &t in &times {
+        near_epoch(t, "candidate time", m.inner.epoch(), m.inner.period(), m.time_unit)?;
+    }
+    Ok(times)
 }
 
 /// Times from an array / Vec of numbers or `#{ from, to, points }`.
@@ -240,9 +257,12 @@ fn apply_span(p: &ManeuverPlan, map: &Map, extra: &[&str]) -> RhaiResult<(f64, f
     known.extend_from_slice(extra);
     let o = Options::new(map, &known)?;
     let m = &p.modes.inner;
+    let unit = p.modes.time_unit;
     let from = o.number_or("from", m.epoch())?;
+    let from = near_epoch(from, "option `from`", m.epoch(), m.period(), unit)?;
     let last = p.plan().burns.last().map_or(from, |b| b.t);
     let to = o.number_or("to", last + m.period())?;
+    let to = near_epoch(to, "option `to`", m.epoch(), m.period(), unit)?;
     let times = grid(from, to, o.count("points", 400, POINTS)?).script()?;
     Ok((from, to, times))
 }
@@ -282,7 +302,9 @@ const TWO_BURN_DOC: &str = "Two burns at t1 < t2 from c0 to c_target \
 
 const TWO_BURN_SCAN_DOC: &str = "Two-burn cost of every pair of times of \
 `#{ from, to, points }` or `#{ times }`: #{ best: #{ t1, t2, total_dv, condition }, t1, t2, \
-total_dv, condition } (arrays over the pairs; NaN where singular).";
+total_dv, condition, singular } (arrays over the pairs that can be solved; `singular` lists \
+the pairs #{ t1, t2 } whose system is singular, left out of the arrays; best is () when every \
+pair is singular).";
 
 const APPLY_KEPLER_DOC: &str = "\
 Apply the burns from x(from) = Psi(from) c0 in the linear model and in nonlinear two-body (or \
@@ -320,7 +342,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         PLAN_IMPULSIVE_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
             let o = Options::new(&map, IMPULSIVE_KEYS)?;
-            let mut opts = ImpulsiveOptions::on(candidates(&o)?);
+            let mut opts = ImpulsiveOptions::on(modes_candidates(m, &o)?);
             opts.max_dv = o.number_opt("max_dv")?.or(opts.max_dv);
             opts.merge = o.bool_or("merge", opts.merge)?;
             opts.merge_angle = o.number_or("merge_angle", opts.merge_angle)?;
@@ -346,7 +368,7 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         TWO_BURN_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, t1: Dynamic, t2: Dynamic| {
             let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
-            let (t1, t2) = (finite(&t1, "t1")?, finite(&t2, "t2")?);
+            let (t1, t2) = (m.time(&t1, "t1")?, m.time(&t2, "t2")?);
             let tb = two_burn(m.inner.as_ref(), &c0, &c1, t1, t2).script()?;
             Ok(ManeuverPlan { solution: Solution::TwoBurn(Rc::new(tb)), modes: m.clone() })
         }
@@ -363,10 +385,14 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         ],
         TWO_BURN_SCAN_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let times = candidates(&Options::new(&map, &["from", "to", "points", "times"])?)?;
+            let o = Options::new(&map, &["from", "to", "points", "times"])?;
+            let times = modes_candidates(m, &o)?;
             super::limits::scan_pairs(times.len())?;
             let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_target")?);
-            let (pairs, best) = two_burn_scan(m.inner.as_ref(), &c0, &c1, &times).script()?;
+            let (all, best) = two_burn_scan(m.inner.as_ref(), &c0, &c1, &times).script()?;
+            // Singular pairs carry no cost: listed apart so every number returned is finite.
+            let (pairs, singular): (Vec<PairCost>, Vec<PairCost>) =
+                all.into_iter().partition(|p| p.total_dv.is_finite() && p.condition.is_finite());
             let column = |f: fn(&PairCost) -> f64| Dynamic::from(floats(pairs.iter().map(f)));
             let mut out = Map::new();
             out.insert("best".into(), best.as_ref().map_or(Dynamic::UNIT, pair_map));
@@ -374,6 +400,16 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             out.insert("t2".into(), column(|p| p.t2));
             out.insert("total_dv".into(), column(|p| p.total_dv));
             out.insert("condition".into(), column(|p| p.condition));
+            let singular: Array = singular
+                .iter()
+                .map(|p| {
+                    let mut b = Map::new();
+                    b.insert("t1".into(), Dynamic::from_float(p.t1));
+                    b.insert("t2".into(), Dynamic::from_float(p.t2));
+                    Dynamic::from(b)
+                })
+                .collect();
+            out.insert("singular".into(), Dynamic::from(singular));
             Ok(out)
         }
     );

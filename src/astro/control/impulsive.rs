@@ -189,9 +189,7 @@ pub fn plan_impulsive<F: FundamentalSolutions + ?Sized>(
     if !(opts.active_tol > 0.0 && opts.active_tol < 1.0) {
         return Err(Error::invalid("active_tol", format!("{} must be in (0, 1)", opts.active_tol)));
     }
-    if !(c0.iter().chain(c_target.iter()).all(|x| x.is_finite())) {
-        return Err(Error::invalid("constants", "c0 and c_target must be finite"));
-    }
+    super::check_constants(c0, c_target)?;
     let frame = modes.frame();
     let dc = c_target - c0;
     let bs = times.iter().map(|&t| control_matrix(modes, t)).collect::<Result<Vec<Mat63>>>()?;
@@ -562,7 +560,8 @@ fn polish(
     let mut dvs: Vec<Vec3> = keep.iter().map(|&j| dv[j]).collect();
     let reached: Vec6 = keep.iter().zip(&dvs).map(|(&j, v)| bs[j] * v).sum();
     let res = dc - reached;
-    if res.norm() > 0.0 {
+    // No burn left (all were dust): nothing to correct, and nalgebra's SVD panics on 6 x 0.
+    if res.norm() > 0.0 && !keep.is_empty() {
         let m = DMatrix::from_fn(6, 3 * keep.len(), |i, c| bs[keep[c / 3]][(i, c % 3)]);
         if let Ok(corr) =
             m.svd(true, true).solve(&DVector::from_column_slice(res.as_slice()), 1e-14)

@@ -23,7 +23,30 @@ pub mod two_burn;
 
 use crate::astro::linalg::{self, Mat63};
 use crate::astro::modes::FundamentalSolutions;
-use crate::astro::{Error, Result};
+use crate::astro::{Error, Result, Vec6};
+
+/// The largest |component| of modal constants a plan accepts (length units: km, or LU). Past
+/// it the burns are absurd (1e12 km is 7000 au) and their products overflow.
+pub const MAX_CONSTANT: f64 = 1e12;
+
+/// c0 and c_target finite and within [`MAX_CONSTANT`].
+pub fn check_constants(c0: &Vec6, c_target: &Vec6) -> Result<()> {
+    for (what, c) in [("c0", c0), ("c_target", c_target)] {
+        if let Some((i, x)) = c.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(Error::invalid("constants", format!("{what}[{i}] = {x} is not finite")));
+        }
+        if let Some((i, x)) = c.iter().enumerate().find(|(_, x)| x.abs() > MAX_CONSTANT) {
+            return Err(Error::invalid(
+                "constants",
+                format!(
+                    "{what}[{i}] = {x:e} is beyond +-{MAX_CONSTANT:e} length units: no plan \
+                     is meaningful there"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
 
 /// B&S Eq. 31/33: B_c(t) = Psi(t)^-1 [0; I], the change of c per unit impulse at t.
 /// [`Error::Singular`] (with the condition number) when Psi(t) fails the core's conditioning

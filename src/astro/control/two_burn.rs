@@ -77,6 +77,7 @@ pub fn two_burn<F: FundamentalSolutions + ?Sized>(
     if !(t1.is_finite() && t2.is_finite() && t1 < t2) {
         return Err(Error::invalid("burn times", format!("need t1 < t2, got {t1}, {t2}")));
     }
+    super::check_constants(c0, c_target)?;
     let (b1, b2) = (control_matrix(modes, t1)?, control_matrix(modes, t2)?);
     let m = system(&b1, &b2);
     let dc = c_target - c0;
@@ -85,6 +86,16 @@ pub fn two_burn<F: FundamentalSolutions + ?Sized>(
     let cond = condition(&m);
     let dv1 = Vec3::new(x[0], x[1], x[2]);
     let dv2 = Vec3::new(x[3], x[4], x[5]);
+    if !(dv1.norm() + dv2.norm()).is_finite() {
+        return Err(Error::invalid(
+            "two-burn transfer",
+            format!(
+                "the burns at t1 = {t1}, t2 = {t2} overflow: |dv1| = {:e}, |dv2| = {:e}",
+                dv1.norm(),
+                dv2.norm()
+            ),
+        ));
+    }
     let burns = vec![Burn { t: t1, dv: dv1, dc: b1 * dv1 }, Burn { t: t2, dv: dv2, dc: b2 * dv2 }];
     let mut plan = ManeuverPlan::new(*c0, *c_target, burns, modes.frame());
     let h = 1e-5 * modes.period();
