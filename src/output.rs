@@ -96,6 +96,10 @@ pub fn write(dir: &Path, name: &str, ext: &str, bytes: &[u8]) -> Result<PathBuf,
     fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
         move |source| OutputError::Io { path: path.to_path_buf(), source }
     }
+    if dir.exists() && !dir.is_dir() {
+        let why = "--out is not a folder: it names an existing file (give a folder to write into)";
+        return Err(io(dir)(std::io::Error::other(why)));
+    }
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let inside = path.strip_prefix(dir).unwrap_or(&path);
     let mut folder = dir.to_path_buf();

@@ -546,3 +546,14 @@ fn plots_refuse_overflowing_spans_and_stay_well_formed() {
     assert_eq!(bad, 0, "control characters left in the SVG");
     assert!(svg.contains("a\u{fffd}b\u{fffd}c"), "the title keeps its visible characters");
 }
+
+#[test]
+fn an_output_folder_that_is_a_file_is_named_as_such() {
+    let dir = scratch("out-is-a-file");
+    std::fs::write(dir.join("regular.txt"), "kept").unwrap();
+    write(&dir, "s.rhai", "plot(#{ file: \"ok.svg\", series: [#{ x: [0, 1], y: [0, 1] }] });\n");
+    let out = relmo_in(&dir, &["run", "s.rhai", "--out", "regular.txt"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--out is not a folder"), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(dir.join("regular.txt")).unwrap(), "kept");
+}

@@ -55,7 +55,7 @@ fn assert_error(code: &str, words: &[&str]) {
 #[test]
 fn a_non_finite_result_is_an_error_naming_the_function_and_the_place() {
     assert_error(
-        "vec([1e308, 1e308]).norm()",
+        "vec([1.5e308, 1.5e308]).norm()",
         &["norm: the result is not finite: result = inf"],
     );
     assert_error("(c0 * 1e308) * 1e308", &["`*`: the result is not finite: result["]);
@@ -202,4 +202,30 @@ fn singular_pairs_of_a_two_burn_scan_are_listed_apart() {
         "{scan} ms.two_burn(c0, ct, s.best.t1, s.best.t2).total_dv - s.best.total_dv"
     ));
     assert!(best.parse::<f64>().unwrap().abs() < 1e-12, "{best}");
+}
+
+#[test]
+fn norms_do_not_underflow_and_tiny_inverses_say_they_overflow() {
+    let n: f64 = value("vec([1e-200, 1e-200]).norm()").parse().unwrap();
+    assert!((n / (2f64.sqrt() * 1e-200) - 1.0).abs() < 1e-15, "{n}");
+    let n: f64 = value("vec([3e-320, 4e-320]).norm()").parse().unwrap();
+    assert!((n / 5e-320 - 1.0).abs() < 1e-3, "{n}");
+    assert_eq!(value("vec([3, 4]).norm()"), "5.0");
+    assert_error("mat([[1e-320]]).inverse()", &["inverse: the inverse overflows", "row 0"]);
+    assert_error("inverse(mat([[0, 0], [0, 1]]))", &["singular matrix"]);
+}
+
+#[test]
+fn plot_series_need_arrays_and_tiny_mass_ratios_print_short() {
+    assert_error(
+        "plot(#{ file: \"never.svg\", series: [#{ x: 5, y: [6] }] })",
+        &["series[0]: `x` = 5 is a number; a series needs an array or a Vec"],
+    );
+    assert_error(
+        "plot(#{ file: \"never.svg\", series: [#{ x: [5], y: 6.0 }] })",
+        &["`y` = 6.0 is a number"],
+    );
+    let s = value("cr3bp(#{ mu: 1e-300, lu: 384400.0, tu: 375190.0 }).to_string()");
+    assert!(s.contains("mu = 1e-300,") && s.len() < 120, "{s}");
+    assert!(value("em.to_string()").contains("mu = 0.0121505"), "{}", value("em.to_string()"));
 }

@@ -174,12 +174,20 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
 }
 
 fn describe(s: &Cr3bpModel) -> String {
+    // `{}` writes every digit of a tiny or huge number (mu = 1e-300 took 300 decimals).
+    let short = |x: f64| {
+        if x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+            format!("{x:e}")
+        } else {
+            format!("{x}")
+        }
+    };
     format!(
         "Cr3bp {} (mu = {}, LU = {} km, TU = {} s = {:.5} d)",
         s.system.name,
-        s.mu(),
-        s.lu(),
-        s.tu(),
+        short(s.mu()),
+        short(s.lu()),
+        short(s.tu()),
         s.tu() / DAY
     )
 }

@@ -124,7 +124,7 @@ fn figure2d(o: &Options, ctx: &str) -> RhaiResult<Figure2d> {
         if s.has("z") {
             return Err(runtime_error(format!("{what}: `z` needs kind: \"3d\"")));
         }
-        let pts = points::<2>(&s, &what)?;
+        let pts = series_points::<2>(&s, &what)?;
         fig = fig.series(series_style(Series::new(pts), &s, &what)?);
     }
     for (i, m) in maps(o, "markers")?.iter().enumerate() {
@@ -161,7 +161,7 @@ fn figure3d(o: &Options) -> RhaiResult<Figure3d> {
     for (i, m) in maps(o, "series")?.iter().enumerate() {
         let what = format!("{ctx}: series[{i}]");
         let s = Options::within(m, &what, SERIES_KEYS)?;
-        let pts = points::<3>(&s, &what)?;
+        let pts = series_points::<3>(&s, &what)?;
         fig = fig.series(series_style(Series::new(pts), &s, &what)?);
     }
     for (i, m) in maps(o, "markers")?.iter().enumerate() {
@@ -226,6 +226,19 @@ fn maps(o: &Options, key: &str) -> RhaiResult<Vec<Map>> {
                 .ok_or_else(|| runtime_error(format!("{key}[{i}] must be a map #{{...}}, got {t}")))
         })
         .collect()
+}
+
+/// The points of a series (a line): its x, y (, z) must be arrays or Vecs; a single number
+/// (accepted for a marker) is refused, as a one-point line draws nothing.
+fn series_points<const D: usize>(s: &Options, what: &str) -> RhaiResult<Vec<[f64; D]>> {
+    for name in &["x", "y", "z"][..D] {
+        if let Some(v) = s.get(name).filter(|v| v.is_float() || v.is_int()) {
+            return Err(runtime_error(format!(
+                "{what}: `{name}` = {v} is a number; a series needs an array or a Vec of numbers"
+            )));
+        }
+    }
+    points::<D>(s, what)
 }
 
 /// A coordinate column: array, Vec or a single number.

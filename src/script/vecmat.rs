@@ -67,7 +67,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     reg!(engine, "len", ["v: Vec", "int"], "Number of components.", |v: &mut Vector| {
         Ok(v.0.len() as INT)
     });
-    reg!(engine, "norm", ["v: Vec", "float"], "Euclidean norm.", |v: &mut Vector| Ok(v.0.norm()));
+    reg!(engine, "norm", ["v: Vec", "float"], "Euclidean norm.", |v: &mut Vector| Ok(norm(&v.0)));
     reg!(
         engine,
         "dot",
@@ -322,7 +322,36 @@ pub fn invert(m: &DMatrix<f64>) -> RhaiResult<DMatrix<f64>> {
             "inverse: entry ({i}, {j}) is {x}, not a finite number"
         )));
     }
-    crate::astro::linalg::equilibrated_inverse(m, "matrix").script()
+    // A nonzero row so small that its reciprocal overflows (1e-320): the inverse, not the
+    // matrix's shape, is the trouble, and the equilibration would call it singular.
+    if let Some(i) = (0..m.nrows()).find(|&i| {
+        let r = m.row(i).amax();
+        r > 0.0 && !(1.0 / r).is_finite()
+    }) {
+        return Err(runtime_error(format!(
+            "inverse: the inverse overflows: row {i} has entries of at most {:e}, whose \
+             reciprocal is beyond the largest double",
+            m.row(i).amax()
+        )));
+    }
+    let inv = crate::astro::linalg::equilibrated_inverse(m, "matrix").script()?;
+    if let Some(x) = inv.iter().find(|x| !x.is_finite()) {
+        return Err(runtime_error(format!(
+            "inverse: the inverse overflows (an entry is {x}): the matrix is too close to zero"
+        )));
+    }
+    Ok(inv)
+}
+
+/// The Euclidean norm scaled by the largest |component|, so that neither the squares of tiny
+/// components underflow (|[1e-200, 1e-200]| = 1.414e-200, not 0) nor those of large ones
+/// overflow before the root.
+pub fn norm(v: &DVector<f64>) -> f64 {
+    let scale = v.amax();
+    if scale == 0.0 || !scale.is_finite() {
+        return v.norm();
+    }
+    scale * (v / scale).norm()
 }
 
 /// A divisor that is finite and nonzero, or the error naming the operation.
