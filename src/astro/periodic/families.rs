@@ -1029,7 +1029,7 @@ impl Family {
     }
 
     fn describe_range(&self, sel: &Selector) -> String {
-        let what = format!("{} {} family", self.kind.name(), self.label());
+        let what = format!("{} family", self.name());
         match self.range(sel) {
             None => format!("no member of the {what} has a {}", sel.name()),
             Some((a, b)) => match sel {
@@ -1051,6 +1051,11 @@ impl Family {
                 ),
             },
         }
+    }
+
+    /// Kind and label, e.g. "halo L2 north", "dro" (no trailing space for DROs).
+    pub fn name(&self) -> String {
+        format!("{} {}", self.kind.name(), self.label()).trim_end().to_string()
     }
 
     /// "L2 north", "L1", "L1 vertical", "" (DRO).
@@ -1143,7 +1148,7 @@ impl Family {
                 .collect::<Vec<_>>()
                 .join("; ")
         };
-        let what = format!("{} {} family", self.kind.name(), self.label());
+        let what = format!("{} family", self.name());
         let chosen = match pick {
             Pick::Unique if all.len() == 1 => all[0],
             Pick::Unique => {
