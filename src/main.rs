@@ -2,6 +2,10 @@
 
 mod repl;
 
+// Counts live heap bytes, so that the run's memory limit is an error, not a crash.
+#[global_allocator]
+static ALLOCATOR: relmo::memory::CountingAllocator = relmo::memory::CountingAllocator;
+
 use clap::{Parser, Subcommand};
 use relmo::script::checks::table;
 use relmo::script::{Relmo, Settings};
@@ -58,6 +62,9 @@ enum Command {
         /// Folder for plots (created on demand).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Limits of each evaluation.
+        #[command(flatten)]
+        budget: BudgetArgs,
     },
 }
 
@@ -71,6 +78,10 @@ struct BudgetArgs {
     /// Wall-clock limit of the whole run, in seconds (a positive number; default: none).
     #[arg(long, value_name = "SECONDS", value_parser = seconds)]
     timeout: Option<Duration>,
+    /// Memory limit of the run: live data of the script and its native work, in GiB (a
+    /// positive number; default 4).
+    #[arg(long, value_name = "GIB", value_parser = gibibytes)]
+    max_memory: Option<usize>,
 }
 
 /// A positive, finite number of seconds.
@@ -82,10 +93,22 @@ fn seconds(text: &str) -> Result<Duration, String> {
     Ok(Duration::from_secs_f64(s))
 }
 
+/// A positive number of GiB, as bytes.
+fn gibibytes(text: &str) -> Result<usize, String> {
+    let g: f64 = text.trim().parse().map_err(|_| format!("`{text}` is not a number of GiB"))?;
+    if !(g > 0.0 && g <= 1e6) {
+        return Err(format!("{g} must be a positive number of GiB (at most 1e6)"));
+    }
+    Ok((g * f64::from(1u32 << 30)) as usize)
+}
+
 fn settings(out: PathBuf, budget: BudgetArgs) -> Settings {
     let mut s = Settings { out_dir: out, timeout: budget.timeout, ..Settings::default() };
     if let Some(n) = budget.max_ops {
         s.max_operations = n;
+    }
+    if let Some(bytes) = budget.max_memory {
+        s.max_memory = bytes;
     }
     s
 }
@@ -123,7 +146,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         None => repl::run(Relmo::new(Settings::default())),
-        Some(Command::Repl { out }) => repl::run(Relmo::new(settings(out, BudgetArgs::default()))),
+        Some(Command::Repl { out, budget }) => repl::run(Relmo::new(settings(out, budget))),
         Some(Command::Run { file, out, budget }) => {
             let relmo = Relmo::new(settings(out, budget));
             if let Err(e) = Relmo::read(&file) {

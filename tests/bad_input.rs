@@ -158,8 +158,7 @@ fn the_operation_budget_and_the_time_limit_stop_a_run() {
     assert_eq!(rc, Some(1));
     assert!(err.contains("operation limit reached") && err.contains("--max-ops"), "{err}");
 
-    // A loop, and a quadratic push loop (rhai re-measures the array after each push), stop
-    // at the time limit.
+    // A loop, and an endless push loop, stop at the time limit.
     for code in ["let i = 0; loop { i += 1; }", "let a = []; loop { a.push(1); }"] {
         let start = Instant::now();
         let (rc, err) = eval_in(&dir, &["--timeout", "0.5"], code);
@@ -172,6 +171,82 @@ fn the_operation_budget_and_the_time_limit_stop_a_run() {
     let out = relmo_in(&dir, &["run", f.to_str().unwrap(), "--timeout", "0.3"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("spin.rhai:2:"), "{}", stderr(&out));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Memory: live data as a whole, counted by the binary's allocator
+
+#[test]
+fn live_memory_is_bounded_as_a_whole() {
+    let dir = scratch("memory");
+    let limit = ["--max-memory", "0.5"];
+    // Each value is within its own size limit; together they pass the memory limit. Before,
+    // these aborted the process (8 GB of Vecs, 7 GB of matrices, a 16 TB array).
+    for (code, word) in [
+        ("let a = []; for i in 0..1000 { a.push(zeros(1000000)); }", "zeros"),
+        ("let a = []; for i in 0..100 { a.push(identity(3000)); }", "identity"),
+        ("let a = []; for i in 0..1000 { a.push(zeros(1000000) * 2.0); }", "memory limit"),
+        ("let a = []; a.pad(1000000000000, 0);", "pad"),
+        ("let a = [zeros(1000)]; a.pad(100000000, zeros(100000));", "pad"),
+        ("let s = \"x\"; s.pad(100000000000, '.');", "pad"),
+        ("let s = \"x\"; s.pad(100000000000, \"ab\");", "pad"),
+        ("let b = blob(); b.pad(100000000000, 1);", "pad"),
+        ("blob(100000000000)", "blob"),
+        ("blob(100000000000, 7)", "blob"),
+        ("let s = \"ab\"; for i in 0..60 { s += s; }", "memory limit"),
+        ("let m = #{}; for i in 0..100000000 { m[`k${i}`] = i; }", "memory limit"),
+    ] {
+        let (rc, err) = eval_in(&dir, &limit, code);
+        assert_eq!(rc, Some(1), "{code}: {err}");
+        for w in [word, "memory limit reached", "limit 0.50 GiB", "--max-memory"] {
+            assert!(err.contains(w), "{code}: expected {w:?} in\n{err}");
+        }
+    }
+    // Under the limit the same operations work: the pads pad, the pushes push.
+    for (code, want) in [
+        ("let a = []; a.pad(1000, 0.5); a.len()", "1000"),
+        ("let s = \"x\"; s.pad(4, \"ab\"); s", "xaba"),
+        ("let s = \"x\"; s.pad(3, '-'); s", "x--"),
+        ("let b = blob(3, 258); b.pad(5, 1); b.to_string()", "[0202020101]"),
+        ("let a = []; for i in 0..10 { a.push(zeros(1000000)); } a.len()", "10"),
+    ] {
+        let out = relmo_in(&dir, &["eval", "--max-memory", "0.5", code]);
+        assert!(out.status.success(), "{code}: {}", stderr(&out));
+        assert_eq!(stdout(&out).trim(), want, "{code}");
+    }
+    for bad in ["0", "-1", "nan", "x"] {
+        let (rc, err) = eval_in(&dir, &["--max-memory", bad], "1");
+        assert_eq!(rc, Some(2), "--max-memory {bad}: {err}");
+    }
+    // Pushes cost O(1) again (no size limit makes rhai re-measure the array after each): a
+    // million pushes finish well inside a time limit they used to pass by minutes.
+    let (rc, err) =
+        eval_in(&dir, &["--timeout", "60"], "let a = []; for i in 0..1000000 { a.push(i); } 1");
+    assert_eq!(rc, Some(0), "{err}");
+    assert!(files(&dir).is_empty());
+}
+
+#[test]
+fn a_repl_session_goes_on_after_the_memory_limit() {
+    let dir = scratch("memory-repl");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_relmo"))
+        .current_dir(&*dir)
+        .args(["repl", "--max-memory", "0.25"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The session keeps what the stopped line built (over the limit); it can still look at
+    // it and free it, then work as before.
+    let input = "let a = []; for i in 0..1000 { a.push(zeros(1000000)); }\n\
+                 a.len() > 20\na = ();\nlet b = zeros(1000); b.len()\n";
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("memory limit reached"), "{}", stderr(&out));
+    let lines: Vec<&str> = std::str::from_utf8(&out.stdout).unwrap().lines().collect();
+    assert!(lines.contains(&"true") && lines.contains(&"1000"), "{lines:?}");
 }
 
 /// One native call that runs for minutes: 1,000 orbits of a J2 chief and deputy in the

@@ -452,8 +452,12 @@ struct Fuzzer {
 
 impl Fuzzer {
     fn new(seed: u64, out: &Path) -> Self {
-        let settings =
-            Settings { max_operations: MAX_OPERATIONS * 50, timeout: None, out_dir: out.into() };
+        let settings = Settings {
+            max_operations: MAX_OPERATIONS * 50,
+            timeout: None,
+            out_dir: out.into(),
+            ..Settings::default()
+        };
         let relmo = Relmo::new(settings);
         let mut base = Scope::new();
         let _ = relmo.eval("<setup>", &mut base, SETUP).unwrap_or_else(|e| panic!("setup: {e}"));

@@ -35,6 +35,13 @@ pub enum Stop {
         /// The limit.
         max: u64,
     },
+    /// Live heap memory passed the limit, or an allocation about to be made would.
+    MemoryLimit {
+        /// Bytes live (plus the bytes asked for, before an allocation).
+        bytes: usize,
+        /// The limit, bytes.
+        max: usize,
+    },
 }
 
 impl fmt::Display for Stop {
@@ -44,6 +51,15 @@ impl fmt::Display for Stop {
             Stop::TimeLimit { seconds } => write!(f, "time limit reached ({seconds} s)"),
             Stop::OperationLimit { max } => {
                 write!(f, "operation limit reached ({max} operations)")
+            }
+            Stop::MemoryLimit { bytes, max } => {
+                let gib = |b: &usize| *b as f64 / f64::from(1u32 << 30);
+                write!(
+                    f,
+                    "memory limit reached ({:.2} GiB needed, limit {:.2} GiB)",
+                    gib(bytes),
+                    gib(max)
+                )
             }
         }
     }
@@ -84,12 +100,44 @@ pub struct Budget {
     pub timeout: Option<Duration>,
     /// Limit on script operations plus native steps.
     pub max_operations: Option<u64>,
+    /// Limit on the process's live heap memory.
+    pub memory: Option<MemoryLimit>,
+}
+
+/// A bound on live heap memory: how to read it (the binary's counting allocator, see
+/// `crate::memory`) and the most it may be.
+#[derive(Debug, Clone, Copy)]
+pub struct MemoryLimit {
+    /// Bytes allocated now.
+    pub live_bytes: fn() -> usize,
+    /// The limit, bytes.
+    pub max_bytes: usize,
+}
+
+impl MemoryLimit {
+    /// The limit for work starting now: work that starts above the limit (a REPL session
+    /// that keeps the data of an evaluation stopped by it) may still add a sixteenth of it,
+    /// so that the session can go on and free what it holds.
+    fn starting_now(self) -> Self {
+        let start = (self.live_bytes)().saturating_add(self.max_bytes / 16);
+        MemoryLimit { max_bytes: self.max_bytes.max(start), ..self }
+    }
+
+    fn verdict(&self, more: usize) -> Result<(), Stop> {
+        let bytes = (self.live_bytes)().saturating_add(more);
+        if bytes > self.max_bytes {
+            Err(Stop::MemoryLimit { bytes, max: self.max_bytes })
+        } else {
+            Ok(())
+        }
+    }
 }
 
 struct Active {
     flag: Flag,
     deadline: Option<(Instant, Duration)>,
     max_operations: Option<u64>,
+    memory: Option<MemoryLimit>,
     script_ops: u64,
     native_ops: u64,
 }
@@ -103,6 +151,9 @@ impl Active {
             if self.script_ops.saturating_add(self.native_ops) > max {
                 return Err(Stop::OperationLimit { max });
             }
+        }
+        if let Some(memory) = &self.memory {
+            memory.verdict(0)?;
         }
         if let (true, Some((at, limit))) = (read_clock, self.deadline) {
             if Instant::now() >= at {
@@ -139,6 +190,7 @@ pub fn install(budget: &Budget) -> Installed {
         flag: budget.flag.clone(),
         deadline: budget.timeout.map(|t| (Instant::now() + t, t)),
         max_operations: budget.max_operations,
+        memory: budget.memory.map(MemoryLimit::starting_now),
         script_ops: 0,
         native_ops: 0,
     };
@@ -153,6 +205,15 @@ pub fn charge(steps: u64) -> Result<(), Stop> {
             active.native_ops = active.native_ops.saturating_add(steps);
             active.verdict(true)
         }
+        None => Ok(()),
+    })
+}
+
+/// Whether `bytes` more may be allocated under the installed memory limit: asked before a
+/// large allocation, so that it is refused instead of made.
+pub fn reserve(bytes: usize) -> Result<(), Stop> {
+    ACTIVE.with(|a| match a.borrow().as_ref().and_then(|active| active.memory) {
+        Some(memory) => memory.verdict(bytes),
         None => Ok(()),
     })
 }
@@ -207,6 +268,29 @@ mod tests {
         }
         assert!(start.elapsed() >= Duration::from_millis(20));
         assert_eq!(check(), Err(Stop::TimeLimit { seconds: 0.02 }));
+    }
+
+    #[test]
+    fn memory_is_refused_before_and_after_it_is_allocated() {
+        fn live() -> usize {
+            1000
+        }
+        let memory = Some(MemoryLimit { live_bytes: live, max_bytes: 1500 });
+        let budget = Budget { memory, ..Budget::default() };
+        assert_eq!(reserve(1 << 40), Ok(()), "no budget, no limit");
+        let _on = install(&budget);
+        assert_eq!(reserve(500), Ok(()));
+        assert_eq!(reserve(501), Err(Stop::MemoryLimit { bytes: 1501, max: 1500 }));
+        assert_eq!(reserve(usize::MAX), Err(Stop::MemoryLimit { bytes: usize::MAX, max: 1500 }));
+        assert_eq!(check(), Ok(()));
+        // Work that starts above its limit (REPL data kept from a stopped evaluation) may add
+        // a sixteenth of the limit, so that the session can go on.
+        let tight =
+            Budget { memory: Some(MemoryLimit { live_bytes: live, max_bytes: 800 }), ..budget };
+        let _on = install(&tight);
+        assert_eq!(check(), Ok(()));
+        assert_eq!(reserve(50), Ok(()));
+        assert_eq!(reserve(51), Err(Stop::MemoryLimit { bytes: 1051, max: 1050 }));
     }
 
     #[test]

@@ -7,7 +7,7 @@ use super::errors::{runtime_error, Failure, ScriptError, SourceMap};
 use super::limits;
 use super::resolver::{Resolver, ScriptPlace, STDLIB};
 use super::session::Session;
-use crate::astro::interrupt::{self, Budget, Flag};
+use crate::astro::interrupt::{self, Budget, Flag, MemoryLimit};
 use rhai::{Dynamic, Engine, Module, Scope, AST};
 use std::cell::RefCell;
 use std::io::Read;
@@ -23,6 +23,9 @@ pub struct Settings {
     pub max_operations: u64,
     /// Wall-clock limit of one evaluation (none: unlimited).
     pub timeout: Option<Duration>,
+    /// Limit on live heap memory, bytes (enforced where the binary installs
+    /// [`crate::memory::CountingAllocator`]).
+    pub max_memory: usize,
     /// Folder that plots are written into (created on demand).
     pub out_dir: PathBuf,
 }
@@ -32,6 +35,7 @@ impl Default for Settings {
         Settings {
             max_operations: limits::DEFAULT_MAX_OPERATIONS,
             timeout: None,
+            max_memory: limits::DEFAULT_MAX_MEMORY,
             out_dir: PathBuf::from("out"),
         }
     }
@@ -74,18 +78,13 @@ impl Relmo {
     /// Build the engine with all relmo types, functions, limits, resolver and prelude.
     pub fn new(settings: Settings) -> Self {
         let mut engine = Engine::new();
-        // rhai re-measures an array, map or string after every call that may change it when
-        // any of these size limits is set: `a.push(x)` costs O(len(a)), so a loop of pushes
-        // is quadratic (1e5 pushes about 2.6 s). The limits stay, since they are what bounds
-        // strings, maps and nesting; the operation budget and `--timeout` bound the time, and
-        // a large array is better built at its size (`a.pad(n, 0.0)`, then `a[i] = x`).
+        // No array, map or string size limits: rhai would re-measure a value after every change
+        // (quadratic loops of `push`); the memory limit bounds them instead (see `limits`).
         engine
             .set_max_call_levels(limits::MAX_CALL_DEPTH)
             .set_max_expr_depths(limits::MAX_EXPR_DEPTH.0, limits::MAX_EXPR_DEPTH.1)
-            .set_max_string_size(limits::MAX_STRING_BYTES)
-            .set_max_array_size(limits::MAX_ARRAY_ITEMS)
-            .set_max_map_size(limits::MAX_MAP_ITEMS)
             .set_max_modules(limits::MAX_MODULES);
+        limits::register_sized_builtins(&mut engine);
         // The operation budget is kept by `interrupt` (it counts native steps as well), which
         // this callback feeds and asks at every script operation.
         engine.on_progress(|ops| interrupt::script_progress(ops).err().map(Dynamic::from));
@@ -95,12 +94,17 @@ impl Relmo {
             flag: interrupt.clone(),
             timeout: settings.timeout,
             max_operations: Some(settings.max_operations.max(1)),
+            memory: Some(MemoryLimit {
+                live_bytes: crate::memory::live_bytes,
+                max_bytes: settings.max_memory,
+            }),
         };
         let session = Rc::new(Session::new(settings.out_dir.clone()));
         let place = Rc::new(RefCell::new(ScriptPlace::default()));
         let sources = Rc::new(RefCell::new(SourceMap::default()));
         engine.set_module_resolver(Resolver::new(place.clone(), sources.clone(), session.clone()));
         register_all(&mut engine, &session);
+        register_limits(&mut engine, settings.max_memory);
 
         // The prelude's functions are global: available without `import` everywhere.
         let prelude_src = STDLIB.iter().find(|(n, _)| *n == "prelude").map_or("", |(_, t)| t);
@@ -310,7 +314,6 @@ pub fn read_source(path: &Path) -> std::io::Result<String> {
 /// ones here.
 fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     register_errors(engine);
-    register_limits(engine);
     super::callbacks::register(engine);
     super::vecmat::register(engine, session);
     super::units::register(engine, session);
@@ -348,7 +351,7 @@ fn register_errors(engine: &mut Engine) {
 }
 
 /// `limits()`: the limit set, documented in `relmo doc limits`.
-fn register_limits(engine: &mut Engine) {
+fn register_limits(engine: &mut Engine, max_memory: usize) {
     let doc = format!(
         "The limits of a run, as a map of name to value (checked before anything is \
          allocated):\n{}",
@@ -362,9 +365,7 @@ fn register_limits(engine: &mut Engine) {
         m.insert("candidates".into(), int(limits::MAX_CANDIDATES));
         m.insert("scan_pairs".into(), int(limits::MAX_SCAN_PAIRS));
         m.insert("segments".into(), int(limits::MAX_SEGMENTS));
-        m.insert("array_items".into(), int(limits::MAX_ARRAY_ITEMS));
-        m.insert("map_items".into(), int(limits::MAX_MAP_ITEMS));
-        m.insert("string_bytes".into(), int(limits::MAX_STRING_BYTES));
+        m.insert("memory_bytes".into(), int(max_memory));
         m.insert("script_bytes".into(), int(limits::MAX_SCRIPT_BYTES));
         Ok(m)
     });

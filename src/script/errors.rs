@@ -130,6 +130,9 @@ pub fn stopped(stop: &Stop) -> String {
             "{stop}: the script and the native work it started ran too many operations (a \
              runaway loop?); raise it with --max-ops N"
         ),
+        Stop::MemoryLimit { .. } => {
+            format!("{stop}: the script holds too much data; raise it with --max-memory GIB")
+        }
     }
 }
 

@@ -2,14 +2,25 @@
 //! before allocating, so that no input can exhaust memory or run unbounded. The numbers live
 //! here and only here; `relmo doc limits` and the README list them.
 //!
+//! Memory is bounded as a whole: every value a script holds and all the work it starts count
+//! against [`DEFAULT_MAX_MEMORY`] (`--max-memory`), read from the binary's counting allocator
+//! (`crate::memory`) at every operation and before each large allocation. Arrays, maps and
+//! strings have no size limits of their own: rhai re-measures a value after every change when
+//! one is set, which makes `a.push(x)` cost O(len(a)) and `a = [a]` O(depth), so loops of them
+//! were quadratic (1e5 pushes 2.6 s; 30 000 nestings over a minute) — the memory limit bounds
+//! them instead.
+//!
 //! Time is bounded separately: the operation budget (`--max-ops`, [`DEFAULT_MAX_OPERATIONS`])
 //! counts script operations and native steps together, `--timeout` bounds the wall-clock time,
 //! and Ctrl-C in the REPL stops both (see [`crate::astro::interrupt`]).
 
 use super::errors::{runtime_error, RhaiResult};
+use crate::astro::interrupt;
+use rhai::{Array, Blob, Dynamic, Engine, ImmutableString, INT};
 use std::ops::RangeInclusive;
 
-/// Components of one `Vec` or `Mat` (80 MB of f64): `zeros(n)`, `identity(n)` (n*n), products.
+/// Components of one `Vec` or `Mat` (80 MB of f64; all of them together count against the
+/// memory limit): `zeros(n)`, `identity(n)` (n*n), products.
 pub const MAX_COMPONENTS: usize = 10_000_000;
 
 /// Every sample count (`points`, `samples`): at least the two ends, at most a million samples
@@ -25,14 +36,9 @@ pub const MAX_SCAN_PAIRS: usize = 1_000_000;
 /// Segments of an osculating history (`reinit_every`: each starts new reference modes).
 pub const MAX_SEGMENTS: usize = 100_000;
 
-/// Elements of one script array, nested arrays included (rhai's array limit).
-pub const MAX_ARRAY_ITEMS: usize = 10_000_000;
-
-/// Entries of one object map, nested maps included (rhai's map limit).
-pub const MAX_MAP_ITEMS: usize = 1_000_000;
-
-/// Bytes of one string (rhai's string limit, also for literals).
-pub const MAX_STRING_BYTES: usize = 16 * 1024 * 1024;
+/// Live heap memory of a run: the values a script holds plus the work it starts (4 GiB;
+/// `--max-memory GIB` sets another).
+pub const DEFAULT_MAX_MEMORY: usize = 4 << 30;
 
 /// Bytes of a script file, a module, or one REPL input.
 pub const MAX_SCRIPT_BYTES: usize = 16 * 1024 * 1024;
@@ -65,12 +71,102 @@ pub fn at_most(what: &str, n: usize, max: usize, unit: &str) -> RhaiResult<usize
 /// [`MAX_COMPONENTS`].
 pub fn components(what: &str, rows: usize, cols: usize) -> RhaiResult<usize> {
     match rows.checked_mul(cols) {
-        Some(n) if n <= MAX_COMPONENTS => Ok(n),
+        Some(n) if n <= MAX_COMPONENTS => {
+            reserve(what, n * std::mem::size_of::<f64>())?;
+            Ok(n)
+        }
         _ => Err(runtime_error(format!(
             "{what}: a {rows}x{cols} matrix is more than the limit of {MAX_COMPONENTS} \
              components (`relmo doc limits`)"
         ))),
     }
+}
+
+/// Refuse to allocate `bytes` more when that would pass the run's memory limit.
+pub fn reserve(what: &str, bytes: usize) -> RhaiResult<()> {
+    interrupt::reserve(bytes).map_err(|stop| {
+        runtime_error(format!(
+            "{what}: {stop}: the script holds too much data; raise it with --max-memory GIB"
+        ))
+    })
+}
+
+/// Bytes a value holds on the heap, roughly (its slots, strings, vectors and matrices): what
+/// copying it `n` times costs.
+fn value_bytes(value: &Dynamic) -> usize {
+    use super::convert::{Matrix, Vector};
+    let slot = std::mem::size_of::<Dynamic>();
+    if let Some(a) = value.read_lock::<Array>() {
+        a.iter().map(|x| slot + value_bytes(x)).sum()
+    } else if let Some(m) = value.read_lock::<rhai::Map>() {
+        m.iter().map(|(k, x)| 2 * slot + k.len() + value_bytes(x)).sum()
+    } else if let Some(s) = value.read_lock::<ImmutableString>() {
+        s.len()
+    } else if let Some(v) = value.read_lock::<Vector>() {
+        8 * (*v).0.len()
+    } else if let Some(m) = value.read_lock::<Matrix>() {
+        8 * (*m).0.len()
+    } else {
+        0
+    }
+}
+
+/// rhai's own functions that make a large value from a small input (`pad`, `blob`), checked
+/// against the memory limit first: with no size limits set, rhai itself allocates whatever
+/// they ask. Registered on the engine, they take precedence over the packages' versions.
+pub fn register_sized_builtins(engine: &mut Engine) {
+    fn more(len: INT, have: usize) -> usize {
+        usize::try_from(len).map_or(0, |n| n.saturating_sub(have))
+    }
+    engine.register_fn("pad", |a: &mut Array, len: INT, item: Dynamic| -> RhaiResult<()> {
+        let n = more(len, a.len());
+        if n > 0 {
+            let each = std::mem::size_of::<Dynamic>() + value_bytes(&item);
+            reserve("pad", n.saturating_mul(each))?;
+            a.resize(a.len() + n, item);
+        }
+        Ok(())
+    });
+    engine.register_fn("pad", |b: &mut Blob, len: INT, value: INT| -> RhaiResult<()> {
+        let n = more(len, b.len());
+        if n > 0 {
+            reserve("pad", n)?;
+            b.resize(b.len() + n, (value & 0xff) as u8);
+        }
+        Ok(())
+    });
+    engine.register_fn("pad", |s: &mut ImmutableString, len: INT, c: char| -> RhaiResult<()> {
+        let n = more(len, s.chars().count());
+        if n > 0 {
+            reserve("pad", n.saturating_mul(c.len_utf8()))?;
+            let mut t = s.to_string();
+            t.extend(std::iter::repeat(c).take(n));
+            *s = t.into();
+        }
+        Ok(())
+    });
+    engine.register_fn("pad", |s: &mut ImmutableString, len: INT, p: &str| -> RhaiResult<()> {
+        let have = s.chars().count();
+        let n = more(len, have);
+        let step = p.chars().count();
+        if n > 0 && step > 0 {
+            reserve("pad", n.saturating_mul(p.len() / step + 1))?;
+            let mut t = s.to_string();
+            t.extend(p.chars().cycle().take(n));
+            *s = t.into();
+        }
+        Ok(())
+    });
+    engine.register_fn("blob", |len: INT| -> RhaiResult<Blob> {
+        let n = more(len, 0);
+        reserve("blob", n)?;
+        Ok(vec![0; n])
+    });
+    engine.register_fn("blob", |len: INT, value: INT| -> RhaiResult<Blob> {
+        let n = more(len, 0);
+        reserve("blob", n)?;
+        Ok(vec![(value & 0xff) as u8; n])
+    });
 }
 
 /// The pairs of `n` candidate times `two_burn_scan` evaluates, refused above
@@ -97,9 +193,11 @@ pub fn describe() -> String {
         format!("candidate burn times of a plan: {MAX_CANDIDATES}"),
         format!("two_burn_scan pairs: {MAX_SCAN_PAIRS}"),
         format!("osculating segments (reinit_every): {MAX_SEGMENTS}"),
-        format!("array elements (nested included): {MAX_ARRAY_ITEMS}"),
-        format!("object map entries (nested included): {MAX_MAP_ITEMS}"),
-        format!("string bytes: {MAX_STRING_BYTES}"),
+        format!(
+            "live memory (--max-memory GIB; arrays, maps, strings, Vec/Mat and native work): \
+             {} GiB",
+            DEFAULT_MAX_MEMORY >> 30
+        ),
         format!("script, module or REPL input bytes: {MAX_SCRIPT_BYTES}"),
         format!("call depth: {MAX_CALL_DEPTH}"),
         format!("expression depth: {} (in functions {})", MAX_EXPR_DEPTH.0, MAX_EXPR_DEPTH.1),

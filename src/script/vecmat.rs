@@ -62,7 +62,9 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         |values: Array| vector(&Dynamic::from_array(values), "vec").map(Vector)
     );
     reg!(engine, "zeros", ["n: int", "Vec"], "A Vec of n zeros.", |n: INT| {
-        Ok(Vector(DVector::zeros(size(n, MAX_COMPONENTS)?)))
+        let n = size(n, MAX_COMPONENTS)?;
+        components("zeros", n, 1)?;
+        Ok(Vector(DVector::zeros(n)))
     });
     reg!(engine, "len", ["v: Vec", "int"], "Number of components.", |v: &mut Vector| {
         Ok(v.0.len() as INT)
@@ -167,6 +169,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
     reg!(engine, "identity", ["n: int", "Mat"], "The n x n identity matrix.", |n: INT| {
         // n is bounded before n*n is formed, which could wrap.
         let n = size(n, (MAX_COMPONENTS as f64).sqrt() as usize)?;
+        components("identity", n, n)?;
         Ok(Matrix(DMatrix::identity(n, n)))
     });
     reg!(engine, "rows", ["m: Mat", "int"], "Number of rows.", |m: &mut Matrix| {
