@@ -14,7 +14,7 @@ mod common;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use relmo::astro::constants::EARTH;
 use relmo::astro::control::grid;
-use relmo::astro::control::impulsive::{plan_impulsive, ImpulsiveOptions};
+use relmo::astro::control::impulsive::{plan_impulsive, stages, ImpulsiveOptions};
 use relmo::astro::control::two_burn::two_burn_scan;
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::elements::oe_diff::deputy_lvlh_at_epoch;
@@ -41,6 +41,46 @@ fn impulsive(c: &mut Criterion) {
         });
     }
     group.finish();
+    // The stages of the plan, one by one (the same private functions plan_impulsive runs).
+    let mut group = c.benchmark_group("plan_impulsive/kepler/stages");
+    group.sample_size(20);
+    let dc = kc1 - kc0;
+    for points in [100usize, 1000, 10000] {
+        let times = grid(1590.6, 12724.7, points).expect("grid");
+        let bs = stages::control_matrices(&kep, &times).expect("B_c");
+        let (eta, rounds, ws) = stages::socp(&bs, &dc).expect("socp");
+        println!(
+            "plan_impulsive/kepler/{points}: {rounds} clarabel solve(s), final working set {ws}"
+        );
+        group.bench_function(format!("B_c stack/{points}"), |b| {
+            b.iter(|| stages::control_matrices(&kep, black_box(&times)).expect("B_c"))
+        });
+        group.bench_function(format!("scaling/{points}"), |b| {
+            b.iter(|| stages::scaling_only(black_box(&bs), &dc).expect("scaling"))
+        });
+        group.bench_function(format!("working-set rounds/{points}"), |b| {
+            b.iter(|| stages::socp(black_box(&bs), &dc).expect("socp"))
+        });
+        group.bench_function(format!("certificate/{points}"), |b| {
+            b.iter(|| stages::certificate(black_box(&bs), &dc, &eta))
+        });
+        if points == 100 {
+            let even: Vec<usize> = (0..32).map(|k| k * (points - 1) / 31).collect();
+            group.bench_function("one clarabel solve, 32 candidates", |b| {
+                b.iter(|| stages::one_solve(black_box(&bs), &dc, &even).expect("solve"))
+            });
+        }
+    }
+    group.finish();
+    c.bench_function("kepler chief -> normalised spherical modes -> c0", |b| {
+        b.iter(|| {
+            let m =
+                Normalized::new(SphericalModes::new(black_box(&chief), mu, 0.0).expect("modes"))
+                    .expect("norm");
+            let x0 = deputy_lvlh_at_epoch(&TwoBody::new(mu), &chief, &delta).expect("deputy");
+            m.constants(&x0, 0.0).expect("c0")
+        })
+    });
     let mut group = c.benchmark_group("full_socp/kepler");
     group.sample_size(10);
     for points in [100usize, 1000] {

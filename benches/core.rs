@@ -10,7 +10,7 @@ use relmo::astro::constants::EARTH_MOON;
 use relmo::astro::dynamics::cr3bp::Cr3bp;
 use relmo::astro::dynamics::twobody::TwoBody;
 use relmo::astro::dynamics::Dynamics;
-use relmo::astro::integrate::{propagate_stm, Options};
+use relmo::astro::integrate::{propagate_stm, propagate_stm_ends, Options};
 use relmo::astro::{Mat6, Vec6};
 use std::hint::black_box;
 
@@ -43,8 +43,21 @@ fn orbits(c: &mut Criterion) {
     });
     let em = Cr3bp { mu: EARTH_MOON.mu };
     let (x0, period) = common::stable_l2_halo();
+    let st = propagate_stm(&em, 0.0, x0, period, &opts).unwrap().solution.stats();
+    let steps = st.n_accepted + st.n_rejected;
+    println!(
+        "CR3BP L2 halo period with STM: {} accepted + {} rejected steps, {} RHS evaluations \
+         ({:.2} per step; 12 stages + 3 dense-output stages per accepted step)",
+        st.n_accepted,
+        st.n_rejected,
+        st.n_eval,
+        st.n_eval as f64 / steps as f64
+    );
     c.bench_function("one CR3BP L2 halo period with STM, 1e-12", |b| {
         b.iter(|| propagate_stm(&em, 0.0, black_box(x0), period, &opts).unwrap())
+    });
+    c.bench_function("one CR3BP L2 halo period with STM, 1e-12, end states only", |b| {
+        b.iter(|| propagate_stm_ends(&em, 0.0, black_box(x0), period, &opts).unwrap())
     });
 }
 

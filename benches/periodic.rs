@@ -6,10 +6,10 @@ mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use relmo::astro::dynamics::cr3bp::Cr3bpModel;
-use relmo::astro::integrate::Options;
+use relmo::astro::integrate::{propagate_stm, Options};
 use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
 use relmo::astro::monodromy::monodromy;
-use relmo::astro::periodic::corrector::{correct, Constraint, CorrectorOptions};
+use relmo::astro::periodic::corrector::{correct, correct_ends, Constraint, CorrectorOptions};
 use relmo::astro::periodic::families::{Branch, Family, FamilyOptions};
 use relmo::astro::periodic::PeriodicOrbit;
 use std::hint::black_box;
@@ -24,6 +24,42 @@ fn periodic(c: &mut Criterion) {
     });
     // The catalogue-style guess of DESIGN.md (5 digits), corrected at fixed period.
     let guess = common::stable_l2_halo_guess();
+    // The whole of issue 17's item: correction at fixed period, the orbit (one full period
+    // with its STM: the monodromy), its Floquet modes (which reuse that propagation).
+    let state = relmo::astro::Vec6::new(guess[0], 0.0, guess[1], 0.0, guess[2], 0.0);
+    let fixed = |x: &relmo::astro::Vec6| {
+        PeriodicOrbit::correct_guess(em, x, period, &CorrectorOptions::default()).expect("corrects")
+    };
+    let o = fixed(&state);
+    println!("fixed-period correction: {} Newton iterations", o.iterations);
+    c.bench_function("fixed-period halo correction + monodromy + Floquet modes", |b| {
+        b.iter(|| {
+            let o = fixed(black_box(&state));
+            FloquetModes::new(&o, &FloquetOptions::default()).expect("decomposes")
+        })
+    });
+    // Its stages: the Newton iterations (half-period STM, end states only), the full period
+    // with its STM (dense), the decomposition of the monodromy with the modes.
+    c.bench_function("stage: Newton iterations (half periods, end states only)", |b| {
+        b.iter(|| {
+            correct_ends(
+                &em.dynamics,
+                black_box(guess),
+                false,
+                &Constraint::Period(period),
+                &CorrectorOptions::default(),
+            )
+            .expect("converges")
+        })
+    });
+    c.bench_function("stage: one full period with STM (dense)", |b| {
+        b.iter(|| {
+            propagate_stm(&em.dynamics, 0.0, black_box(o.state0), o.period, &Options::default())
+        })
+    });
+    c.bench_function("stage: Floquet modes of the corrected orbit (eigen, modes)", |b| {
+        b.iter(|| FloquetModes::new(black_box(&o), &FloquetOptions::default()).expect("decomposes"))
+    });
     c.bench_function("fixed-period halo correction from a 5-digit guess", |b| {
         b.iter(|| {
             correct(

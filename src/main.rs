@@ -23,6 +23,10 @@ use std::time::Duration;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Threads for the batch work inside native calls (scans, sweeps, family members); the
+    /// results do not depend on it. Default: all cores.
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -144,6 +148,10 @@ fn main() -> ExitCode {
         }));
     }
     let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        // Only fails when the pool already exists, which it cannot here.
+        let _ = rayon::ThreadPoolBuilder::new().num_threads(n.into()).build_global();
+    }
     match cli.command {
         None => repl::run(Relmo::new(Settings::default())),
         Some(Command::Repl { out, budget }) => repl::run(Relmo::new(settings(out, budget))),
@@ -155,6 +163,8 @@ fn main() -> ExitCode {
             }
             let result = relmo.run_file(&file);
             let checks = relmo.checks();
+            // The process ends here: freeing the engine's thousands of functions is wasted.
+            std::mem::forget(relmo);
             if !checks.is_empty() {
                 println!("\n{}", table(&checks));
             }
@@ -175,7 +185,9 @@ fn main() -> ExitCode {
         }
         Some(Command::Eval { code, out, budget }) => {
             let relmo = Relmo::new(settings(out, budget));
-            match relmo.eval("<eval>", &mut Scope::new(), &code) {
+            let result = relmo.eval("<eval>", &mut Scope::new(), &code);
+            let relmo = std::mem::ManuallyDrop::new(relmo); // as for `run`
+            match result {
                 Ok(v) => {
                     let text = relmo.show(&v);
                     if !text.is_empty() {

@@ -22,6 +22,7 @@ mod kepler_core;
 mod kepler_modes;
 mod no_silent_nan;
 mod paper_checks;
+mod parallel;
 mod plot;
 mod prelude;
 mod roe_modes;

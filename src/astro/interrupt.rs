@@ -9,6 +9,10 @@
 //! reports its own operations through [`script_progress`], so the operation limit counts
 //! script operations and native steps together.
 //!
+//! Batch work that runs on all cores ([`par_map`]) hands each worker the budget of the thread
+//! that started it: the same flag and deadline, the operations still left, and the workers'
+//! operations are charged back when the batch ends.
+//!
 //! Without an installed budget (a plain Rust caller) nothing is ever stopped. A poll is a
 //! thread-local read, an atomic load and a clock read: tens of nanoseconds, cheap next to an
 //! integrator step.
@@ -235,6 +239,57 @@ pub fn script_progress(ops: u64) -> Result<(), Stop> {
     })
 }
 
+/// Run `f` on every item on rayon's pool (all cores unless the pool was built smaller), the
+/// results in the items' order. Each item runs as it would alone, so the results are the
+/// serial ones bit for bit; the calling thread's budget stops the workers too: its flag and
+/// deadline as they are, its operation limit on what is left of it (per worker; the total is
+/// charged here afterwards, so the limit holds for the batch as for a serial loop), its memory
+/// limit as it is (the live bytes are the process's).
+pub fn par_map<T, R, F>(items: &[T], f: F) -> Result<Vec<R>, Stop>
+where
+    T: Sync,
+    R: Send,
+    F: Fn(&T) -> R + Sync,
+{
+    use rayon::prelude::*;
+    let shared = ACTIVE.with(|a| {
+        a.borrow().as_ref().map(|active| Budget {
+            flag: active.flag.clone(),
+            timeout: None,
+            max_operations: active
+                .max_operations
+                .map(|m| m.saturating_sub(active.script_ops.saturating_add(active.native_ops))),
+            memory: None,
+        })
+    });
+    // The deadline and the memory limit as the caller has them (not restarted per worker).
+    let (deadline, memory) = ACTIVE.with(|a| {
+        a.borrow().as_ref().map_or((None, None), |active| (active.deadline, active.memory))
+    });
+    let results: Vec<(R, u64)> = items
+        .par_iter()
+        .map(|item| match &shared {
+            None => (f(item), 0),
+            Some(budget) => {
+                let _on = install(budget);
+                ACTIVE.with(|a| {
+                    if let Some(active) = a.borrow_mut().as_mut() {
+                        active.deadline = deadline;
+                        active.memory = memory;
+                    }
+                });
+                let r = f(item);
+                let ops =
+                    ACTIVE.with(|a| a.borrow().as_ref().map_or(0, |active| active.native_ops));
+                (r, ops)
+            }
+        })
+        .collect();
+    let ops = results.iter().fold(0u64, |sum, (_, n)| sum.saturating_add(*n));
+    charge(ops)?;
+    Ok(results.into_iter().map(|(r, _)| r).collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -291,6 +346,22 @@ mod tests {
         assert_eq!(check(), Ok(()));
         assert_eq!(reserve(50), Ok(()));
         assert_eq!(reserve(51), Err(Stop::MemoryLimit { bytes: 1051, max: 1050 }));
+    }
+
+    #[test]
+    fn par_map_keeps_the_order_and_the_budget() {
+        let squares = par_map(&(0..100).collect::<Vec<u64>>(), |&i| i * i).unwrap();
+        assert_eq!(squares, (0..100).map(|i| i * i).collect::<Vec<u64>>());
+        // The workers' operations count against the caller's limit.
+        let budget = Budget { max_operations: Some(50), ..Budget::default() };
+        let _on = install(&budget);
+        let items: Vec<u64> = (0..10).collect();
+        // Each worker stays under the 50 left, the batch (60) does not.
+        assert_eq!(par_map(&items, |_| charge(6)), Err(Stop::OperationLimit { max: 50 }));
+        // A raised flag stops every worker.
+        budget.flag.raise();
+        let stopped = par_map(&items, |_| check()).unwrap_err();
+        assert_eq!(stopped, Stop::Interrupted);
     }
 
     #[test]

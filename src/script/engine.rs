@@ -8,8 +8,9 @@ use super::limits;
 use super::resolver::{Resolver, ScriptPlace, STDLIB};
 use super::session::Session;
 use crate::astro::interrupt::{self, Budget, Flag, MemoryLimit};
+use rhai::packages::{Package, StandardPackage};
 use rhai::{Dynamic, Engine, Module, Scope, AST};
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -55,6 +56,26 @@ pub struct Relmo {
     show_ast: AST,
     /// Why the embedded prelude did not load (a build defect): every evaluation reports it.
     prelude_error: Option<ScriptError>,
+    /// `None`: this engine records signatures and docs; else the one that does, once built
+    /// (with these settings).
+    documented: Option<(OnceCell<Box<Relmo>>, Settings)>,
+}
+
+/// rhai's `Engine::new()`, with its standard package's functions looked up when first called
+/// instead of all registered up front (rhai's `new_lazy`: the same functions, a third of the
+/// start-up less).
+fn base_engine() -> Engine {
+    let mut engine = Engine::new_raw();
+    engine.set_max_strings_interned(256);
+    engine.on_print(|s| println!("{s}"));
+    engine.on_debug(|s, source, pos| match (source, pos) {
+        (Some(source), rhai::Position::NONE) => println!("{source} | {s}"),
+        (Some(source), pos) => println!("{source} @ {pos:?} | {s}"),
+        (None, rhai::Position::NONE) => println!("{s}"),
+        (None, pos) => println!("{pos:?} | {s}"),
+    });
+    engine.register_global_module(StandardPackage::new_lazy().as_shared_module());
+    engine
 }
 
 /// File name under which the prelude's errors are reported.
@@ -75,9 +96,15 @@ fn load_prelude(
 }
 
 impl Relmo {
-    /// Build the engine with all relmo types, functions, limits, resolver and prelude.
+    /// Build the engine with all relmo types, functions, limits, resolver and prelude. The
+    /// functions' signatures and docs are recorded only when [`Relmo::functions`] first needs
+    /// them (in an engine of their own), which halves the start-up.
     pub fn new(settings: Settings) -> Self {
-        let mut engine = Engine::new();
+        Self::build(settings, false)
+    }
+
+    fn build(settings: Settings, docs: bool) -> Self {
+        let mut engine = base_engine();
         // No array, map or string size limits: rhai would re-measure a value after every change
         // (quadratic loops of `push`); the memory limit bounds them instead (see `limits`).
         engine
@@ -103,8 +130,10 @@ impl Relmo {
         let place = Rc::new(RefCell::new(ScriptPlace::default()));
         let sources = Rc::new(RefCell::new(SourceMap::default()));
         engine.set_module_resolver(Resolver::new(place.clone(), sources.clone(), session.clone()));
-        register_all(&mut engine, &session);
-        register_limits(&mut engine, settings.max_memory);
+        super::with_docs(docs, || {
+            register_all(&mut engine, &session);
+            register_limits(&mut engine, settings.max_memory);
+        });
 
         // The prelude's functions are global: available without `import` everywhere.
         let prelude_src = STDLIB.iter().find(|(n, _)| *n == "prelude").map_or("", |(_, t)| t);
@@ -116,7 +145,28 @@ impl Relmo {
             Err(e) => Some(e),
         };
         let show_ast = engine.compile("fn __relmo_show(x) { x.to_string() }").unwrap_or_default();
-        Relmo { engine, session, interrupt, budget, place, sources, show_ast, prelude_error }
+        Relmo {
+            engine,
+            session,
+            interrupt,
+            budget,
+            place,
+            sources,
+            show_ast,
+            prelude_error,
+            documented: (!docs).then(|| (OnceCell::new(), settings.clone())),
+        }
+    }
+
+    /// An engine whose functions carry their signatures and docs: this one if it was built
+    /// so, else one built for that the first time it is asked for.
+    fn documented_engine(&self) -> &Engine {
+        match &self.documented {
+            None => &self.engine,
+            Some((cell, settings)) => {
+                &cell.get_or_init(|| Box::new(Relmo::build(settings.clone(), true))).engine
+            }
+        }
     }
 
     /// Parse `text` as file `label`, or say where the syntax is wrong.
@@ -211,7 +261,7 @@ impl Relmo {
 
     /// Every registered function (not rhai's standard packages) as (name, signature, doc).
     pub fn functions(&self) -> Vec<FunctionDoc> {
-        let json = self.engine.gen_fn_metadata_to_json(false).unwrap_or_default();
+        let json = self.documented_engine().gen_fn_metadata_to_json(false).unwrap_or_default();
         let value: serde_json::Value = serde_json::from_str(&json).unwrap_or_default();
         let mut out: Vec<FunctionDoc> = value["functions"]
             .as_array()

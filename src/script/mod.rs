@@ -55,20 +55,20 @@ macro_rules! reg {
     }};
     ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr,
      |$($a:ident : $t:ty),*| $body:expr) => {{
-        rhai::FuncRegistration::new($name)
-            .with_params_info([$($param),*])
-            .with_comments($crate::script::doc_comments($doc))
-            .register_into_engine($engine, move |$($a: $t),*| {
-                $crate::script::errors::guard($name, || $crate::script::finite::result(|| $body))
-            });
+        $crate::script::documented(rhai::FuncRegistration::new($name), || {
+            ([$($param),*], $doc)
+        })
+        .register_into_engine($engine, move |$($a: $t),*| {
+            $crate::script::errors::guard($name, || $crate::script::finite::result(|| $body))
+        });
     }};
     ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, || $body:expr) => {{
-        rhai::FuncRegistration::new($name)
-            .with_params_info([$($param),*])
-            .with_comments($crate::script::doc_comments($doc))
-            .register_into_engine($engine, move || {
-                $crate::script::errors::guard($name, || $crate::script::finite::result(|| $body))
-            });
+        $crate::script::documented(rhai::FuncRegistration::new($name), || {
+            ([$($param),*], $doc)
+        })
+        .register_into_engine($engine, move || {
+            $crate::script::errors::guard($name, || $crate::script::finite::result(|| $body))
+        });
     }};
     ($engine:expr, $name:literal, [$($param:literal),* $(,)?], $doc:expr, $session:ident,
      |$($a:ident : $t:ty),*| $body:expr) => {{
@@ -86,12 +86,12 @@ macro_rules! reg {
 macro_rules! getter {
     ($engine:expr, $owner:literal, $prop:literal, $ret:literal, $doc:expr,
      |$s:ident : $t:ty| $body:expr) => {{
-        rhai::FuncRegistration::new_getter($prop)
-            .with_params_info([concat!("self: ", $owner), $ret])
-            .with_comments($crate::script::doc_comments($doc))
-            .register_into_engine($engine, move |$s: $t| {
-                $crate::script::errors::guard($prop, || $crate::script::finite::result(|| $body))
-            });
+        $crate::script::documented(rhai::FuncRegistration::new_getter($prop), || {
+            ([concat!("self: ", $owner), $ret], $doc)
+        })
+        .register_into_engine($engine, move |$s: $t| {
+            $crate::script::errors::guard($prop, || $crate::script::finite::result(|| $body))
+        });
     }};
 }
 
@@ -125,6 +125,35 @@ macro_rules! op {
 /// Doc-comment lines for rhai's metadata from a doc text: one `/// ` line per text line.
 pub fn doc_comments(doc: &str) -> Vec<String> {
     doc.lines().map(|l| format!("/// {l}")).collect()
+}
+
+thread_local! {
+    /// Whether the engine being built on this thread records signatures and doc comments.
+    static WITH_DOCS: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+}
+
+/// Run `f` with the recording of signatures and docs on or off (the previous state after).
+/// Only `relmo doc` and `:help` read them: the engine of a run is built without (their
+/// strings are a third of the registration's time) and the documented one on demand.
+pub(crate) fn with_docs<R>(on: bool, f: impl FnOnce() -> R) -> R {
+    let before = WITH_DOCS.with(|w| w.replace(on));
+    let r = f();
+    WITH_DOCS.with(|w| w.set(before));
+    r
+}
+
+/// A registration with its parameter info and doc comment when docs are recorded
+/// ([`with_docs`]); `info` gives both, called only then.
+pub fn documented<const N: usize, D: AsRef<str>>(
+    reg: rhai::FuncRegistration,
+    info: impl FnOnce() -> ([&'static str; N], D),
+) -> rhai::FuncRegistration {
+    if WITH_DOCS.with(|w| w.get()) {
+        let (params, doc) = info();
+        reg.with_params_info(params).with_comments(doc_comments(doc.as_ref()))
+    } else {
+        reg
+    }
 }
 
 pub mod callbacks;

@@ -916,17 +916,30 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             if i < 0 || i as usize >= n {
                 return Err(runtime_error(format!("family member {i} out of range 0..{n}")));
             }
-            let m = &f.0.members[i as usize];
-            PeriodicOrbit::correct_guess(f.0.model, &m.state0, m.period, &f.0.corrector)
-                .script()
-                .map(|mut o| {
-                    o.kind = f.0.kind;
-                    o.family = Some((f.0.family, f.0.l));
-                    if f.0.family == FamilyKind::VerticalLyapunov {
-                        o.branch = None;
+            f.0.orbit(i as usize).script().map(orbit)
+        }
+    );
+    reg!(
+        engine,
+        "orbits",
+        ["family: Family", "indices: array", "array"],
+        "The members of `indices` (0-based) as orbits, each as `family.at(i)`, computed on all \
+         cores.",
+        |f: &mut Family, indices: Array| {
+            let n = f.0.members.len();
+            let mut at = Vec::with_capacity(indices.len());
+            for v in &indices {
+                match v.as_int() {
+                    Ok(i) if i >= 0 && (i as usize) < n => at.push(i as usize),
+                    _ => {
+                        return Err(runtime_error(format!(
+                            "family member {v} is not an index in 0..{n}"
+                        )))
                     }
-                    orbit(o)
-                })
+                }
+            }
+            let orbits = f.0.orbits(&at).script()?;
+            Ok(orbits.into_iter().map(|o| Dynamic::from(orbit(o))).collect::<Array>())
         }
     );
     reg!(engine, to_string, ["family: Family", "string"], "Readable summary.", |f: &mut Family| {

@@ -639,3 +639,46 @@ fn merge<F: FundamentalSolutions + ?Sized>(
     plan.warnings = warnings;
     Ok(Some(plan))
 }
+
+/// The pipeline's stages, one by one, for the benchmark's breakdown (`benches/control.rs`):
+/// not an API, the same private functions [`plan_impulsive`] runs.
+#[doc(hidden)]
+pub mod stages {
+    use super::*;
+
+    /// B_c(t_j) at every candidate.
+    pub fn control_matrices<F: FundamentalSolutions + ?Sized>(
+        modes: &F,
+        times: &[f64],
+    ) -> Result<Vec<Mat63>> {
+        times.iter().map(|&t| control_matrix(modes, t)).collect()
+    }
+
+    /// The row scaling and range over all candidates.
+    pub fn scaling_only(bs: &[Mat63], dc: &Vec6) -> Result<()> {
+        super::scaling(bs, dc).map(|_| ())
+    }
+
+    /// The working-set SOCP rounds (or the single full solve): (eta, solves, final size).
+    pub fn socp(bs: &[Mat63], dc: &Vec6) -> Result<(Vec6, usize, usize)> {
+        let (s, rounds, ws) = solve_all(bs, dc, None, true)?;
+        Ok((s.eta, rounds, ws))
+    }
+
+    /// One clarabel solve on the subset `ws` of the candidates (scaled over all of them).
+    pub fn one_solve(bs: &[Mat63], dc: &Vec6, ws: &[usize]) -> Result<Vec6> {
+        let sc = super::scaling(bs, dc)?;
+        let sub: Vec<Mat63> = ws.iter().map(|&j| bs[j]).collect();
+        Ok(solve_socp(&sub, &sc, None)?.eta)
+    }
+
+    /// The certificate after the solve: switching function, active set, Eq. 63, Eq. 62.
+    pub fn certificate(bs: &[Mat63], dc: &Vec6, eta: &Vec6) -> usize {
+        let switching: Vec<f64> = bs.iter().map(|b| (b.transpose() * eta).norm()).collect();
+        let active: Vec<usize> = (0..bs.len())
+            .filter(|&j| (switching[j] - 1.0).abs() < 1e-4 || switching[j] > 1.0)
+            .collect();
+        let (m, _) = eq63(bs, eta, dc, &active);
+        m.len()
+    }
+}

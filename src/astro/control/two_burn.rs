@@ -128,7 +128,8 @@ pub struct PairCost {
 }
 
 /// Every pair t_i < t_j of `times` with its two-burn cost; the best pair is the one with the
-/// smallest finite cost. B_c is evaluated once per time.
+/// smallest finite cost. B_c is evaluated once per time; the pairs run on all cores (the
+/// results are the serial ones bit for bit).
 pub fn two_burn_scan<F: FundamentalSolutions + ?Sized>(
     modes: &F,
     c0: &Vec6,
@@ -146,16 +147,24 @@ pub fn two_burn_scan<F: FundamentalSolutions + ?Sized>(
     }
     let bs = ts.iter().map(|&t| control_matrix(modes, t)).collect::<Result<Vec<_>>>()?;
     let dc = c_target - c0;
-    let mut out = Vec::with_capacity(ts.len() * (ts.len() - 1) / 2);
-    for i in 0..ts.len() {
+    // The rows of pairs (t_i, t_j > t_i) are independent: one per task on all cores, in order.
+    let rows: Vec<usize> = (0..ts.len()).collect();
+    let rows = crate::astro::interrupt::par_map(&rows, |&i| -> Result<Vec<PairCost>> {
         crate::astro::interrupt::charge(ts.len() as u64)?;
-        for j in i + 1..ts.len() {
-            let m = system(&bs[i], &bs[j]);
-            let cond = condition(&m);
-            let total = linalg::solve(&m, &dc, "two-burn geometry")
-                .map_or(f64::NAN, |x| x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm());
-            out.push(PairCost { t1: ts[i], t2: ts[j], total_dv: total, condition: cond });
-        }
+        Ok((i + 1..ts.len())
+            .map(|j| {
+                let m = system(&bs[i], &bs[j]);
+                let cond = condition(&m);
+                let total = linalg::solve(&m, &dc, "two-burn geometry").map_or(f64::NAN, |x| {
+                    x.fixed_rows::<3>(0).norm() + x.fixed_rows::<3>(3).norm()
+                });
+                PairCost { t1: ts[i], t2: ts[j], total_dv: total, condition: cond }
+            })
+            .collect())
+    })?;
+    let mut out = Vec::with_capacity(ts.len() * (ts.len() - 1) / 2);
+    for row in rows {
+        out.extend(row?);
     }
     let best = out
         .iter()

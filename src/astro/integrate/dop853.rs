@@ -188,6 +188,7 @@ where
     let h_floor_scale = 10.0 * f64::EPSILON;
 
     let mut stats = Stats::default();
+    let dense = obs.dense();
     let mut sol = Solution {
         final_state: x0.clone(),
         x0: x0.clone(),
@@ -195,8 +196,9 @@ where
         t1,
         times: vec![t0],
         h: Vec::new(),
-        cont: Vec::with_capacity(8 * n * 64),
+        cont: Vec::with_capacity(if dense { 8 * n * 64 } else { 0 }),
         stats,
+        dense,
     };
 
     // Stage buffers, allocated once: k[0..12] the 12 stages (k[0] = f(t, y)), k[12] the
@@ -435,7 +437,10 @@ where
         // ---- accepted: derivative at the new point and the 3 dense-output stages ----
         let t_new = if last { t1 } else { t + h };
         f(t_new, &ynew, &mut k[12]);
-        {
+        if !dense {
+            stats.n_eval += 1;
+            check_dims(&k[12..13], n, t)?;
+        } else {
             ys.set_stage(
                 &y,
                 h,
@@ -484,7 +489,8 @@ where
             stats.n_eval += 4;
             check_dims(&k[12..], n, t)?;
         }
-        if !k[12..16].iter().all(|s| all_finite(s.components())) {
+        let new_stages = if dense { &k[12..16] } else { &k[12..13] };
+        if !new_stages.iter().all(|s| all_finite(s.components())) {
             nonfinite_retries += 1;
             if nonfinite_retries > MAX_NONFINITE_RETRIES {
                 return Err(Error::Integration {
@@ -505,7 +511,7 @@ where
         stats.n_accepted += 1;
 
         // ---- dense-output coefficients (Hairer's CONT(1..8)) ----
-        {
+        if dense {
             let base = sol.cont.len();
             sol.cont.resize(base + 8 * n, 0.0);
             let dst = &mut sol.cont[base..];

@@ -62,6 +62,11 @@ pub(super) trait Observer<S> {
     /// Called after an accepted step has been appended to `sol` (its end is `t`, `y`); returns
     /// `Some((t_stop, x_stop))` to end the solution there.
     fn step(&mut self, sol: &Solution<S>, t: f64, y: &S) -> Option<(f64, S)>;
+    /// Whether the solution keeps its dense output (3 more stages a step). The steps and the
+    /// end state do not depend on it.
+    fn dense(&self) -> bool {
+        true
+    }
 }
 
 /// Plain solve: observe nothing.
@@ -71,6 +76,20 @@ impl<S> Observer<S> for NoEvents {
     fn start(&mut self, _t0: f64, _x0: &S) {}
     fn step(&mut self, _sol: &Solution<S>, _t: f64, _y: &S) -> Option<(f64, S)> {
         None
+    }
+}
+
+/// Plain solve that keeps only the end states (no dense output): for a caller that needs
+/// x(t1) alone (a Newton iteration of the periodic-orbit corrector).
+pub(super) struct EndsOnly;
+
+impl<S> Observer<S> for EndsOnly {
+    fn start(&mut self, _t0: f64, _x0: &S) {}
+    fn step(&mut self, _sol: &Solution<S>, _t: f64, _y: &S) -> Option<(f64, S)> {
+        None
+    }
+    fn dense(&self) -> bool {
+        false
     }
 }
 

@@ -51,8 +51,8 @@ pub use options::Options;
 pub use solution::{Solution, Stats};
 pub use state::OdeState;
 pub use stm::{
-    pack_stm, propagate_stm, propagate_stm_with_events, solve_stm, unpack_state, unpack_stm,
-    StmState, StmTrajectory,
+    pack_stm, propagate_stm, propagate_stm_ends, propagate_stm_with_events, solve_stm,
+    unpack_state, unpack_stm, StmState, StmTrajectory,
 };
 
 use crate::astro::{Result, Vec6};

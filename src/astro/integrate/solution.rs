@@ -39,6 +39,8 @@ pub struct Solution<S> {
     /// Dense-output coefficients, 8 * dim per step, coefficient-major within a step.
     pub(super) cont: Vec<f64>,
     pub(super) stats: Stats,
+    /// Whether `cont` holds the dense output (else only the end states are known).
+    pub(super) dense: bool,
 }
 
 impl<S: OdeState> Solution<S> {
@@ -53,6 +55,7 @@ impl<S: OdeState> Solution<S> {
             h: Vec::new(),
             cont: Vec::new(),
             stats: Stats::default(),
+            dense: true,
         }
     }
 
@@ -105,6 +108,12 @@ impl<S: OdeState> Solution<S> {
         if t == t0 || self.h.is_empty() {
             out.components_mut().copy_from_slice(self.x0.components());
             return Ok(());
+        }
+        if !self.dense {
+            return Err(Error::invalid(
+                "trajectory",
+                format!("t = {t}: this solve kept only its end states ({t0} and {t1})"),
+            ));
         }
         // Clamp the round-off overshoot onto the span.
         let t = if dir * (t - t0) < 0.0 {

@@ -8,7 +8,7 @@
 //! (`dynamics::cr3bp_relative`), each through [`solve_stm`] with its own right-hand side.
 
 use super::dop853;
-use super::events::{Event, EventHit, EventWatch, NoEvents};
+use super::events::{EndsOnly, Event, EventHit, EventWatch, NoEvents};
 use super::options::Options;
 use super::solution::Solution;
 use super::Dynamics;
@@ -114,6 +114,22 @@ pub fn propagate_stm<D: Dynamics>(
     opts: &Options,
 ) -> Result<StmTrajectory> {
     solve_stm(|t, y: &StmState, dy: &mut StmState| stm_rhs(model, t, y, dy), t0, &x0, t1, opts)
+}
+
+/// [`propagate_stm`] keeping only the end states (no dense output): the same steps, final
+/// state and Phi(t1, t0) bit for bit, at 12 instead of 15 right-hand-side evaluations per
+/// step. Its trajectory answers `state_at` / `stm_at` at t0 and t1 only.
+pub fn propagate_stm_ends<D: Dynamics>(
+    model: &D,
+    t0: f64,
+    x0: Vec6,
+    t1: f64,
+    opts: &Options,
+) -> Result<StmTrajectory> {
+    let f = |t, y: &StmState, dy: &mut StmState| stm_rhs(model, t, y, dy);
+    let solution =
+        dop853::integrate(f, t0, pack_stm(&x0, &Mat6::identity()), t1, opts, &mut EndsOnly)?;
+    Ok(StmTrajectory { solution })
 }
 
 /// [`propagate_stm`] with event location on the state: the event function sees the 6-state

@@ -73,7 +73,7 @@ impl ModeKind {
 ///
 /// Times are the model's own: seconds for Keplerian chiefs, TU for CR3BP orbits. Relative
 /// states are in the model's frame ([`FundamentalSolutions::frame`]).
-pub trait FundamentalSolutions {
+pub trait FundamentalSolutions: Sync {
     /// Psi(t): column i is mode i + 1 at time t.
     fn psi(&self, t: f64) -> Result<Mat6>;
     /// The epoch t0 of the modes (where the constants of an initial state are taken).

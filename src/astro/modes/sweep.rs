@@ -1,7 +1,8 @@
 //! Design sweeps (B&S Sec. IV.A, Fig. 7-9): the relative orbit x(t) = Psi(t) c over one
 //! period while one constant varies, optionally re-scaled so that norm(c) stays that of the
 //! original constants, with the initial (t0) and mid-orbit (t0 + T/2) points the figures mark.
-//! The modes are evaluated once per time and reused for every value of the sweep.
+//! The modes are evaluated once per time (on all cores) and reused for every value of the
+//! sweep.
 
 use super::FundamentalSolutions;
 use crate::astro::{Error, Mat6, Result, Vec6};
@@ -64,7 +65,10 @@ pub fn sweep<F: FundamentalSolutions + ?Sized>(
         ));
     }
     let times = sample_times(modes, orbits, points)?;
-    let psis: Vec<Mat6> = times.iter().map(|t| modes.psi(*t)).collect::<Result<_>>()?;
+    // Psi(t_k) is the costly part (a dense-output evaluation for Floquet modes): all cores.
+    let psis: Vec<Mat6> = crate::astro::interrupt::par_map(&times, |&t| modes.psi(t))?
+        .into_iter()
+        .collect::<Result<_>>()?;
     let (t0, half) = (modes.epoch(), 0.5 * modes.period());
     let (psi0, psi_mid) = (modes.psi(t0)?, modes.psi(t0 + half)?);
     let norm0 = c0.norm();

@@ -17,7 +17,8 @@
 use crate::astro::dynamics::cr3bp::Cr3bp;
 use crate::astro::dynamics::Dynamics;
 use crate::astro::integrate::{
-    propagate_stm, propagate_with_events, Direction, Event, Options, StmTrajectory,
+    propagate_stm, propagate_stm_ends, propagate_with_events, Direction, Event, Options,
+    StmTrajectory,
 };
 use crate::astro::linalg;
 use crate::astro::{Error, Mat6, Result, Vec6};
@@ -189,11 +190,16 @@ fn crossing(
     u: &Unknowns,
     planar: bool,
     opts: &Options,
+    dense: bool,
 ) -> Result<(SVector<f64, 3>, SMatrix<f64, 3, 4>, StmTrajectory)> {
     if u[3].is_nan() || u[3] <= 0.0 {
         return Err(Error::invalid("half period", format!("T/2 = {} must be positive", u[3])));
     }
-    let half = propagate_stm(model, 0.0, state_of(u), u[3], opts)?;
+    let half = if dense {
+        propagate_stm(model, 0.0, state_of(u), u[3], opts)?
+    } else {
+        propagate_stm_ends(model, 0.0, state_of(u), u[3], opts)?
+    };
     let xf = half.final_state();
     let phi = half.final_stm();
     let f = model.derivative(0.0, &xf);
@@ -245,6 +251,30 @@ pub fn correct(
     constraint: &Constraint,
     opts: &CorrectorOptions,
 ) -> Result<Correction> {
+    correct_with(model, guess, planar, constraint, opts, true)
+}
+
+/// [`correct`] whose half-period trajectories keep only their end states (no dense output:
+/// 12 instead of 15 right-hand sides a step, the same iterates bit for bit), for callers that
+/// use the crossing state and STM alone ([`Correction::half_state`], [`Correction::half_stm`]).
+pub fn correct_ends(
+    model: &Cr3bp,
+    guess: Unknowns,
+    planar: bool,
+    constraint: &Constraint,
+    opts: &CorrectorOptions,
+) -> Result<Correction> {
+    correct_with(model, guess, planar, constraint, opts, false)
+}
+
+fn correct_with(
+    model: &Cr3bp,
+    guess: Unknowns,
+    planar: bool,
+    constraint: &Constraint,
+    opts: &CorrectorOptions,
+    dense: bool,
+) -> Result<Correction> {
     if planar && matches!(constraint, Constraint::Z0(_)) {
         return Err(Error::invalid("constraint", "a fixed z0 does not define a planar orbit"));
     }
@@ -258,7 +288,7 @@ pub fn correct(
     let (mut best, mut stalled) = (f64::INFINITY, 0);
     for it in 0..=opts.max_iterations {
         crate::astro::interrupt::check()?;
-        let (g, j, half) = crossing(model, &u, planar, &opts.integration)?;
+        let (g, j, half) = crossing(model, &u, planar, &opts.integration, dense)?;
         let (c, dc) = constraint_row(model, constraint, &u);
         let f = SVector::<f64, 4>::new(g[0], g[1], g[2], c);
         residual = f.amax();

@@ -773,6 +773,29 @@ fn halo_bifurcation(
 }
 
 impl Family {
+    /// Member `i` as an orbit: re-corrected from its state and period (the corrector's
+    /// settings of the family), with its monodromy from a full period.
+    pub fn orbit(&self, i: usize) -> Result<PeriodicOrbit> {
+        let n = self.members.len();
+        let m = self
+            .members
+            .get(i)
+            .ok_or_else(|| Error::invalid("family member", format!("{i} out of range 0..{n}")))?;
+        let mut o = PeriodicOrbit::correct_guess(self.model, &m.state0, m.period, &self.corrector)?;
+        o.kind = self.kind;
+        o.family = Some((self.family, self.l));
+        if self.family == FamilyKind::VerticalLyapunov {
+            o.branch = None;
+        }
+        Ok(o)
+    }
+
+    /// [`Family::orbit`] of each of `indices`, on all cores (each member as it is alone: the
+    /// serial results bit for bit), in the order given.
+    pub fn orbits(&self, indices: &[usize]) -> Result<Vec<PeriodicOrbit>> {
+        crate::astro::interrupt::par_map(indices, |&i| self.orbit(i))?.into_iter().collect()
+    }
+
     /// The halo family about L`l` (1, 2 or 3): started at its bifurcation from the planar
     /// Lyapunov family (located by root-finding where the out-of-plane stability index crosses
     /// +1), switched onto the new branch along the new null direction z0 (a member at

@@ -204,6 +204,8 @@ pub struct PeriodicOrbit {
     pub warnings: Vec<OrbitWarning>,
     /// The chief and its STM over one period (dense).
     pub dense: StmTrajectory,
+    /// The integration settings of `dense`.
+    pub dense_options: Options,
 }
 
 impl PeriodicOrbit {
@@ -278,6 +280,7 @@ impl PeriodicOrbit {
             warnings: inside_primaries(&model, &extents.closest),
             extents,
             dense: tr,
+            dense_options: *opts,
         })
     }
 
@@ -474,7 +477,8 @@ impl PeriodicOrbit {
             return Err(Error::invalid("period", format!("T = {t} TU must be positive")));
         }
         let u = corrector::Unknowns::new(x0, z0, state[4], 0.5 * t);
-        let c = corrector::correct(&model.dynamics, u, planar, &constraint, opts)?;
+        // from_correction uses the crossing state alone: no dense half-period trajectories.
+        let c = corrector::correct_ends(&model.dynamics, u, planar, &constraint, opts)?;
         let o = Self::from_correction(
             model,
             OrbitKind::Custom,
@@ -534,6 +538,16 @@ impl PeriodicChief for PeriodicOrbit {
         PeriodicOrbit::rate0(self)
     }
     fn one_period(&self, opts: &Options) -> Result<StmTrajectory> {
+        // The orbit holds this very propagation (same start, span and settings, so the same
+        // bits): the Floquet modes need not integrate it again.
+        let d = &self.dense;
+        if *opts == self.dense_options
+            && d.t0() == 0.0
+            && d.t1() == self.period
+            && d.initial_state() == self.state0
+        {
+            return Ok(d.clone());
+        }
         propagate_stm(&self.model.dynamics, 0.0, self.state0, self.period, opts)
     }
 }

@@ -1,0 +1,107 @@
+//! Batch work on all cores gives the serial numbers bit for bit, and the budget of the calling
+//! thread (flag, operation limit) stops it: the same calls in a 1-thread and a 4-thread rayon
+//! pool, compared by the bits of every f64.
+
+use crate::common;
+use relmo::astro::constants::EARTH;
+use relmo::astro::control::grid;
+use relmo::astro::control::two_burn::two_burn_scan;
+use relmo::astro::interrupt::{self, Budget};
+use relmo::astro::modes::cw::CwModes;
+use relmo::astro::modes::floquet::{FloquetModes, FloquetOptions};
+use relmo::astro::modes::kepler::SphericalModes;
+use relmo::astro::modes::sweep::sweep;
+use relmo::astro::modes::Normalized;
+use relmo::astro::periodic::families::{Family, FamilyOptions};
+use relmo::astro::{Error, Vec6};
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool")
+}
+
+/// The same bits from a 1-thread and a 4-thread pool.
+fn same_bits(what: &str, run: impl Fn() -> Vec<f64> + Sync) {
+    let one = pool(1).install(&run);
+    let four = pool(4).install(&run);
+    assert_eq!(one.len(), four.len(), "{what}");
+    assert!(!one.is_empty(), "{what}");
+    for (k, (a, b)) in one.iter().zip(&four).enumerate() {
+        assert_eq!(a.to_bits(), b.to_bits(), "{what}: value {k}: {a:e} (1 thread) vs {b:e}");
+    }
+}
+
+#[test]
+fn two_burn_scan_is_the_serial_scan_bit_for_bit() {
+    let cw = CwModes::new((EARTH.mu / 8600f64.powi(3)).sqrt(), 0.0).expect("valid mean motion");
+    let n = cw.n;
+    let c0 = Vec6::new(1.0, 2e-4, 0.6 * n, -0.3 * n, 0.5 * n, 0.2 * n);
+    let c1 = Vec6::new(0.0, 0.0, 0.3 * n, 0.0, 0.0, 0.0);
+    let times = grid(1590.6, 12724.7, 60).expect("grid");
+    same_bits("two_burn_scan", || {
+        let (all, best) = two_burn_scan(&cw, &c0, &c1, &times).expect("scan");
+        let best = best.expect("a best pair");
+        assert_eq!(all.len(), 60 * 59 / 2);
+        let mut v: Vec<f64> =
+            all.iter().flat_map(|p| [p.t1, p.t2, p.total_dv, p.condition]).collect();
+        v.extend([best.t1, best.t2, best.total_dv]);
+        v
+    });
+}
+
+#[test]
+fn a_sweep_is_the_serial_sweep_bit_for_bit() {
+    let chief = common::table1_chief();
+    let modes = Normalized::new(SphericalModes::new(&chief, EARTH.mu, 0.0).expect("modes"))
+        .expect("normalised");
+    let c0 = Vec6::new(0.5, 1.0, 0.2, -0.3, 2.0, 0.7);
+    same_bits("sweep", || {
+        let s = sweep(&modes, &c0, 2, &[-1.0, 0.0, 0.5, 2.0], true, 1.0, 200).expect("sweep");
+        s.curves.iter().flat_map(|c| c.states.iter().flat_map(|x| x.iter().copied())).collect()
+    });
+}
+
+#[test]
+fn family_members_and_their_modes_are_the_serial_ones_bit_for_bit() {
+    let em = common::earth_moon();
+    let mut opts = FamilyOptions::default();
+    opts.continuation.max_members = 12;
+    let family = Family::lyapunov(em, 1, &opts, |_, _| {}).expect("the L1 Lyapunov family");
+    let picks: Vec<usize> = (0..family.members.len()).step_by(3).collect();
+    assert!(picks.len() >= 3);
+    same_bits("family orbits", || {
+        let orbits = family.orbits(&picks).expect("members");
+        let mut v = Vec::new();
+        for o in &orbits {
+            v.extend(o.state0.iter().copied());
+            v.push(o.period);
+            v.extend(o.monodromy.iter().copied());
+            let m = FloquetModes::new(o, &FloquetOptions::default()).expect("modes");
+            v.extend(m.p(0.3 * o.period).expect("P(t)").iter().copied());
+        }
+        v
+    });
+    // One member alone is the same orbit as in the batch.
+    let alone = family.orbit(picks[1]).expect("member");
+    let batch = family.orbits(&picks).expect("members");
+    assert_eq!(alone.monodromy, batch[1].monodromy);
+    assert!(family.orbits(&[family.members.len()]).is_err(), "an index out of range is refused");
+}
+
+#[test]
+fn the_calling_threads_budget_stops_parallel_work() {
+    let cw = CwModes::new((EARTH.mu / 8600f64.powi(3)).sqrt(), 0.0).expect("valid mean motion");
+    let c0 = Vec6::new(1.0, 2e-4, 0.0, 0.0, 0.0, 0.0);
+    let times = grid(0.0, 5000.0, 200).expect("grid");
+    let stopped = |budget: &Budget| {
+        let _on = interrupt::install(budget);
+        pool(4).install(|| two_burn_scan(&cw, &c0, &Vec6::zeros(), &times))
+    };
+    let flag = Budget::default();
+    flag.flag.raise();
+    assert!(matches!(stopped(&flag), Err(Error::Stopped(_))), "a raised flag stops the scan");
+    // 200 rows charge 200 each: 40000 operations; a limit of 10000 stops the batch.
+    let limited = Budget { max_operations: Some(10_000), ..Budget::default() };
+    assert!(matches!(stopped(&limited), Err(Error::Stopped(_))), "the operation limit holds");
+    let enough = Budget { max_operations: Some(100_000), ..Budget::default() };
+    assert!(stopped(&enough).is_ok());
+}
