@@ -92,9 +92,13 @@ fn the_calling_threads_budget_stops_parallel_work() {
     let cw = CwModes::new((EARTH.mu / 8600f64.powi(3)).sqrt(), 0.0).expect("valid mean motion");
     let c0 = Vec6::new(1.0, 2e-4, 0.0, 0.0, 0.0, 0.0);
     let times = grid(0.0, 5000.0, 200).expect("grid");
+    // `install` runs the closure on a thread of the pool: the budget goes on that thread, the
+    // one that starts the batch (the script's thread in relmo).
     let stopped = |budget: &Budget| {
-        let _on = interrupt::install(budget);
-        pool(4).install(|| two_burn_scan(&cw, &c0, &Vec6::zeros(), &times))
+        pool(4).install(|| {
+            let _on = interrupt::install(budget);
+            two_burn_scan(&cw, &c0, &Vec6::zeros(), &times)
+        })
     };
     let flag = Budget::default();
     flag.flag.raise();
