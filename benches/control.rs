@@ -1,12 +1,38 @@
 //! Maneuver-plan benchmarks. Run with `cargo bench --bench control`.
 //!
 //! The fuel-optimal impulsive plan (SOCP with clarabel, B_c at every candidate time, the
-//! certificate and the polish) on 100, 1000 and 10000 candidate times. Goal: 2 ms and 20 ms
-//! for 100 and 1000 points, linear growth (cvxpy + Clarabel in Python: 30 ms and 450 ms plus
-//! ~0.8 s set-up). `plan_impulsive/kepler/N` is the paper's problem (Table 1 deputy to
+//! certificate and the polish) on 100, 1000 and 10000 candidate times.
+//! `plan_impulsive/kepler/N` is the paper's problem (Table 1 deputy to
 //! c* = (0, 0, 0, 0, 3.61, 0), normalised spherical modes, Psi(t) evaluated at every candidate);
-//! `plan_impulsive/cw/N` the same on the CW modes of B&S Eq. 15 (cheap Psi(t)), and
-//! `full_socp/N` one cone per candidate in a single clarabel solve (no working set).
+//! `plan_impulsive/kepler/stages/*` its stages one by one; `plan_impulsive/cw/N` the same on
+//! the CW modes of B&S Eq. 15 (cheap Psi(t)), and `full_socp/N` one cone per candidate in a
+//! single clarabel solve (no working set).
+//!
+//! Measured 2026-12-15 on the shared 2-core machine under a load average of 9-10 (other
+//! builds running: every figure here is about 2x what a quiet machine gives; issue 17 quotes
+//! 3.7 ms for the 100-point plan from the chief). Medians:
+//!
+//! | stage (kepler) | N = 100 | N = 1000 | N = 10000 |
+//! |---|---|---|---|
+//! | whole plan | 8.7 ms | 23.0 ms | 69.8 ms |
+//! | B_c stack (Psi(t)^-1; measured serial, now on all cores) | 0.19 ms | 1.8 ms | 14.6 ms |
+//! | row scaling and range | 0.011 ms | 0.083 ms | 0.67 ms |
+//! | working-set rounds (clarabel) | 8.5 ms (3 solves, final set 40) | 20.9 ms (5, 65) | 41.0 ms (8, 94) |
+//! | certificate (switching function, Eq. 62-63) | 0.008 ms | 0.031 ms | 0.21 ms |
+//! | chief -> normalised modes -> c0 (once) | 0.34 ms | | |
+//!
+//! One clarabel solve on 32 candidates costs 2.3 ms here (14 interior-point iterations; the
+//! KKT factorisation and its iterative refinement are 60 % of it). So the plan is the
+//! clarabel solves: ~97 % at N = 100. The cost is linear in N through the B_c stack and the
+//! switching function; the number of rounds grows slowly (3, 5, 8). The target of issue 17
+//! (1.2 ms from the chief, "one solve of the final working set plus Psi(t)") needs fewer or
+//! cheaper solves (a better first working set; the dual of Eq. 61 as the posed problem, whose
+//! KKT system is half the size): either changes clarabel's iterates and so the printed
+//! digits of every plan (gap, iterations, solves), which this change was not to do. Left
+//! for a decision; `full_socp` (6.9 ms at 100, 104 ms at 1000) shows why the working set
+//! stays.
+//!
+//! `two_burn_scan_100` (4950 pairs, all cores): 20.8 ms under that load.
 
 #[path = "../tests/common/mod.rs"]
 mod common;

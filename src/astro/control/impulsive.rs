@@ -52,8 +52,8 @@
 //! scaled problem (the SOCP of the working set, its dual, Eq. 63, polish, merge); half of it
 //! is this description.
 
-use super::control_matrix;
 use super::plan::{Burn, ManeuverPlan};
+use super::{control_matrices, control_matrix};
 use crate::astro::linalg::Mat63;
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Result, Vec3, Vec6};
@@ -192,7 +192,7 @@ pub fn plan_impulsive<F: FundamentalSolutions + ?Sized>(
     super::check_constants(c0, c_target)?;
     let frame = modes.frame();
     let dc = c_target - c0;
-    let bs = times.iter().map(|&t| control_matrix(modes, t)).collect::<Result<Vec<Mat63>>>()?;
+    let bs = control_matrices(modes, &times)?;
     if dc.norm() == 0.0 {
         let plan = ManeuverPlan::new(*c0, *c_target, Vec::new(), frame);
         return Ok(ImpulsiveSolution {
@@ -651,7 +651,7 @@ pub mod stages {
         modes: &F,
         times: &[f64],
     ) -> Result<Vec<Mat63>> {
-        times.iter().map(|&t| control_matrix(modes, t)).collect()
+        super::control_matrices(modes, times)
     }
 
     /// The row scaling and range over all candidates.

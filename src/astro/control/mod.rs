@@ -57,6 +57,15 @@ pub fn control_matrix<F: FundamentalSolutions + ?Sized>(modes: &F, t: f64) -> Re
     Ok(inv.fixed_view::<6, 3>(0, 3).into_owned())
 }
 
+/// B_c(t) at each of `times`, in order, on all cores (each as [`control_matrix`] alone, so
+/// the serial bits); an error is the one of the earliest failing time.
+pub fn control_matrices<F: FundamentalSolutions + ?Sized>(
+    modes: &F,
+    times: &[f64],
+) -> Result<Vec<Mat63>> {
+    crate::astro::interrupt::par_map(times, |&t| control_matrix(modes, t))?.into_iter().collect()
+}
+
 /// Candidate burn times: `points` equally spaced times on [from, to] (both ends included).
 pub fn grid(from: f64, to: f64, points: usize) -> Result<Vec<f64>> {
     if !(from.is_finite() && to.is_finite()) {

@@ -145,7 +145,7 @@ pub fn two_burn_scan<F: FundamentalSolutions + ?Sized>(
     if ts.len() < 2 {
         return Err(Error::invalid("scan times", "need at least 2 distinct times"));
     }
-    let bs = ts.iter().map(|&t| control_matrix(modes, t)).collect::<Result<Vec<_>>>()?;
+    let bs = super::control_matrices(modes, &ts)?;
     let dc = c_target - c0;
     // The rows of pairs (t_i, t_j > t_i) are independent: one per task on all cores, in order.
     let rows: Vec<usize> = (0..ts.len()).collect();
