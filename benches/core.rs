@@ -6,9 +6,9 @@
 //! 2-core machine under a load average of 10 (figures about 2x a quiet machine's): one period
 //! of the L2 halo with STM at 1e-12 takes 108 accepted + 6 rejected steps and 1688 RHS
 //! evaluations, 14.8 per step (DOP853: 11 new stages and the FSAL derivative per step, the 3
-//! dense-output stages per accepted step, 11 per rejected one). One RHS evaluation (CR3BP
-//! + STM: the 6x6 product A Phi dominates) costs 0.28 us, so steps x 12 RHS = 114 x 12 x
-//! 0.28 us = 0.38 ms. The integration with dense output costs 0.72-0.74 ms (1.9x); with the
+//! dense-output stages per accepted step, 11 per rejected one). One RHS evaluation (CR3BP with
+//! STM: the 6x6 product A Phi dominates) costs 0.28 us, so steps x 12 RHS = 114 x 12 x 0.28
+//! us = 0.38 ms. The integration with dense output costs 0.72-0.74 ms (1.9x); with the
 //! end states only (`propagate_stm_ends`, what the corrector's Newton iterations use) 0.51 ms
 //! (1.33x, within the 1.5x asked). Where the dense run's rest goes: the 3 dense stages (0.09
 //! ms), the dense coefficients (4 rows of 12 terms over 42 components a step, stored), and
