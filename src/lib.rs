@@ -3,6 +3,7 @@
 pub mod astro;
 pub mod export;
 pub mod figures;
+pub mod import;
 pub mod memory;
 pub mod output;
 pub mod plot;

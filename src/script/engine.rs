@@ -131,7 +131,7 @@ impl Relmo {
         let sources = Rc::new(RefCell::new(SourceMap::default()));
         engine.set_module_resolver(Resolver::new(place.clone(), sources.clone(), session.clone()));
         super::with_docs(docs, || {
-            register_all(&mut engine, &session);
+            register_all(&mut engine, &session, &place);
             register_limits(&mut engine, settings.max_memory);
         });
 
@@ -362,7 +362,7 @@ pub fn read_source(path: &Path) -> std::io::Result<String> {
 
 /// Register every relmo type and function. Each exposed type has its own file; add new
 /// ones here.
-fn register_all(engine: &mut Engine, session: &Rc<Session>) {
+fn register_all(engine: &mut Engine, session: &Rc<Session>, place: &Rc<RefCell<ScriptPlace>>) {
     register_errors(engine);
     super::callbacks::register(engine);
     super::vecmat::register(engine, session);
@@ -378,6 +378,7 @@ fn register_all(engine: &mut Engine, session: &Rc<Session>) {
     super::plan::register(engine, session);
     super::lqr::register(engine, session);
     super::perturb::register(engine, session);
+    super::export::register(engine, session, place);
     register_checks(engine, session);
 }
 

@@ -124,7 +124,7 @@ const EPOCH_KEYS: [&str; 5] = ["f", "m", "E", "ecc_anomaly", "tp"];
 
 /// `kepler(#{...})`.
 fn chief_of(map: &Map) -> RhaiResult<KeplerChief> {
-    let mut keys = vec!["a", "e", "i", "raan", "argp", "body", "j2"];
+    let mut keys = vec!["a", "e", "i", "raan", "argp", "body", "j2", "epoch"];
     keys.extend_from_slice(&EPOCH_KEYS);
     let o = Options::new(map, &keys)?;
     let name = o.string_or("body", "earth")?;
@@ -171,7 +171,11 @@ fn chief_of(map: &Map) -> RhaiResult<KeplerChief> {
             fmt_num(body.radius)
         );
     }
-    KeplerChief::of_body(&elements, body, o.bool_or("j2", false)?).script()
+    let chief = KeplerChief::of_body(&elements, body, o.bool_or("j2", false)?).script()?;
+    match o.get("epoch") {
+        Some(v) => Ok(chief.with_epoch(super::export::epoch_value(v, "option `epoch`")?)),
+        None => Ok(chief),
+    }
 }
 
 /// Option keys of `propagate`.
@@ -237,7 +241,9 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         deg(270.001), f: deg(90) })` (km, rad; raan, argp, f default 0). Options: `body: \
         \"earth\"` (or \"moon\"), `j2: true` for J2-perturbed motion. The epoch is given by \
         exactly one of `f` (true anomaly), `m` (mean), `E` or `ecc_anomaly` (eccentric) or `tp` \
-        (s since periapsis); default f = 0. A periapsis below the body's radius is warned.",
+        (s since periapsis); default f = 0. `epoch: epoch(\"2027-03-01T12:00:00 UTC\")` gives \
+        the calendar instant of t = 0 (for write_oem); times stay seconds from it. A periapsis \
+        below the body's radius is warned.",
         |map: Map| chief_of(&map)
     );
     getter!(
@@ -439,5 +445,9 @@ fn describe(c: &KeplerChief) -> String {
         fmt_num(el.argp.to_degrees()),
         fmt_num(el.f.to_degrees()),
         fmt_num(el.period(c.body.mu)),
-    )
+    ) + c
+        .epoch
+        .map(|e| format!("; epoch {}", crate::export::epoch::text(e)))
+        .unwrap_or_default()
+        .as_str()
 }

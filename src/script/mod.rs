@@ -25,13 +25,14 @@
 //! | [`transfer`] | E&B single shooting: `g.shoot` -> `Transfer` |
 //! | [`plot`] | `plot(#{...})`: general SVG figures through [`crate::plot`] |
 //! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes` |
+//! | [`export`] | `epoch`, `Epoch`; `Ephemeris` (`chief.ephemeris`, `orbit.ephemeris`); `write_oem`, `write_csv`, `write_json`; `jpl_orbits` |
 //! | [`callbacks`] | `sort`, `sort_by`, `dedup` with a comparator that raise its errors |
 //! | [`checks`] | `check` (paper) and `invariant` (self-consistency) rows and their closing tables |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 //!
 //! **Script types.** A value a script holds is a Rust type with the name scripts see:
 //! `Orbit`, `Family`, `Geometric`, `ElementSet`, `Transfer`, `ManeuverPlan`, `LqrResult`,
-//! `ConstantsHistory`, `Modes`, `ModalConstants`. It is a newtype around an `Rc` of the core
+//! `ConstantsHistory`, `Modes`, `ModalConstants`, `Epoch`, `Ephemeris`. It is a newtype around an `Rc` of the core
 //! value when that is all it needs (`Orbit`, `Family`, `ConstantsHistory`), or a struct of the
 //! core value and what the binding adds (units, the modes a plan was made with). A core type of
 //! the same name is written with its module (`families::Family`, `shooting::Transfer`). Core
@@ -163,6 +164,7 @@ pub mod cr3bp;
 pub mod elements;
 pub mod engine;
 pub mod errors;
+pub mod export;
 pub mod figures;
 pub mod finite;
 pub mod kepler;

@@ -27,9 +27,10 @@ use std::io::IsTerminal;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-/// The script type `Orbit`: a corrected periodic orbit.
+/// The script type `Orbit`: a corrected periodic orbit, and the catalogue row it was
+/// corrected from when read by `jpl_orbits` (`orbit.published`).
 #[derive(Debug, Clone)]
-pub struct Orbit(pub Rc<PeriodicOrbit>);
+pub struct Orbit(pub Rc<PeriodicOrbit>, pub Option<Rc<crate::import::jpl::Row>>);
 
 /// The script type `Family`.
 #[derive(Debug, Clone)]
@@ -323,11 +324,11 @@ fn select(fam: &families::Family, sel: &Selector, p: Pick) -> RhaiResult<Orbit> 
 
 /// The script value of an orbit; its warnings (an orbit inside a primary) go to stderr at
 /// once, so that none passes unnoticed, and stay on the orbit (`warnings`).
-fn orbit(o: PeriodicOrbit) -> Orbit {
+pub fn orbit(o: PeriodicOrbit) -> Orbit {
     for w in &o.warnings {
         eprintln!("warning: {}: {w}", o.label());
     }
-    Orbit(Rc::new(o))
+    Orbit(Rc::new(o), None)
 }
 
 fn parse_hold(h: &str) -> RhaiResult<Hold> {

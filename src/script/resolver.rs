@@ -42,13 +42,53 @@ impl ScriptPlace {
         }
     }
 
-    /// The canonical folder imports must stay in.
+    /// The canonical folder imports (and data files) must stay in.
     fn root(&self) -> std::io::Result<PathBuf> {
         match &self.dir {
             Some(d) if !d.as_os_str().is_empty() => d.canonicalize(),
             _ => Path::new(".").canonicalize(),
         }
     }
+}
+
+/// Whether `path` is a plain relative name: no absolute path, drive, `..`, `.` or control
+/// characters (the rule for imports and data files alike).
+fn plain_relative(path: &str) -> bool {
+    let rel = Path::new(path);
+    !(path.is_empty()
+        || rel.is_absolute()
+        || path.starts_with('/')
+        || path.starts_with('\\')
+        || path.contains(':')
+        || path.chars().any(char::is_control)
+        || rel.components().any(|c| !matches!(c, Component::Normal(_))))
+}
+
+/// A data file a script reads (`jpl_orbits("halo.json")`), by the rules of `import`: a plain
+/// relative name resolved in the script's folder (the current directory for snippets), whose
+/// canonical path must stay inside it (no `..`, no absolute path, no symbolic link leading
+/// out). Returns the canonical path, or why the name is refused.
+pub fn data_file(place: &ScriptPlace, name: &str) -> Result<PathBuf, String> {
+    if !plain_relative(name) {
+        return Err(format!(
+            "\"{}\" refused: give a file next to the script by a plain relative name (no \
+             absolute paths, no `..`)",
+            name.escape_debug()
+        ));
+    }
+    let file = place.dir.clone().unwrap_or_default().join(name);
+    let cannot = |e: std::io::Error| format!("cannot read {} ({e})", file.display());
+    let root = place.root().map_err(cannot)?;
+    let key = file.canonicalize().map_err(cannot)?;
+    if !key.starts_with(&root) {
+        return Err(format!(
+            "\"{name}\" refused: {} leads outside the script's folder (to {}); symbolic links \
+             out of it are not followed",
+            file.display(),
+            key.display()
+        ));
+    }
+    Ok(key)
 }
 
 /// A module found: its key (canonical path), the name shown in messages, its text.
@@ -90,13 +130,7 @@ impl Resolver {
             return Ok(Located { key: PathBuf::from(&shown), shown, text: text.to_string() });
         }
         let rel = Path::new(path);
-        let refused = rel.is_absolute()
-            || path.starts_with('/')
-            || path.starts_with('\\')
-            || path.contains(':')
-            || path.chars().any(char::is_control)
-            || rel.components().any(|c| !matches!(c, Component::Normal(_)));
-        if refused || path.is_empty() {
+        if !plain_relative(path) {
             return Err(format!(
                 "import \"{}\" refused: import a stdlib module ({}) or a file next to the \
                  script by a plain relative name (no absolute paths, no `..`)",

@@ -187,6 +187,11 @@ impl<G: GravityModel> LvlhTruth<G> {
         })
     }
 
+    /// The deputy's inertial state at t.
+    pub fn deputy_at(&self, t: f64) -> Result<Vec6> {
+        self.deputy()?.state_at(t)
+    }
+
     /// The deputy's LVLH state (rho, rho') relative to the chief at t (B&S Eq. 12).
     pub fn relative_at(&self, t: f64) -> Result<Vec6> {
         Ok(self.frame_at(t)?.to_lvlh(&self.deputy()?.state_at(t)?))

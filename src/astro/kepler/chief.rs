@@ -26,6 +26,9 @@ pub struct KeplerChief {
     pub gravity: Gravity,
     /// Epoch t0 (s): the elements hold at t0.
     pub t0: f64,
+    /// The calendar instant of t = 0, if the chief has one (times stay seconds from it; set
+    /// with [`KeplerChief::with_epoch`]).
+    pub epoch: Option<hifitime::Epoch>,
     n: f64,
     p: f64,
     h: f64,
@@ -113,6 +116,7 @@ impl KeplerChief {
             body,
             gravity,
             t0,
+            epoch: None,
             n,
             p,
             h: (mu * p).sqrt(),
@@ -135,7 +139,14 @@ impl KeplerChief {
     /// The osculating chief of the inertial state `state` at `t0`: same body and gravity,
     /// elements from the state (for re-initialisations).
     pub fn osculating(&self, state: &Vec6, t0: f64) -> Result<Self> {
-        Self::new(&Elements::from_state(self.mu(), state)?, self.body, self.gravity, t0)
+        let chief =
+            Self::new(&Elements::from_state(self.mu(), state)?, self.body, self.gravity, t0)?;
+        Ok(KeplerChief { epoch: self.epoch, ..chief })
+    }
+
+    /// The same chief with `epoch` as the calendar instant of t = 0.
+    pub fn with_epoch(self, epoch: hifitime::Epoch) -> Self {
+        KeplerChief { epoch: Some(epoch), ..self }
     }
 
     /// Gravitational parameter mu, km^3/s^2.
@@ -248,22 +259,51 @@ impl KeplerChief {
         to: f64,
         points: usize,
     ) -> Result<RelativeMotion> {
-        require_finite("start time", from)?;
-        require_finite("end time", to)?;
-        for k in 0..6 {
-            require_finite("relative state", x0[k])?;
-        }
-        if to == from || points < 2 {
-            return Err(Error::invalid(
-                "propagation span",
-                format!("from = {from} s to = {to} s with {points} points: needs to != from and at least 2 points"),
-            ));
-        }
+        let times = sample_times(x0, from, to, points)?;
         let opts = Options::with_tol(TRUTH_TOLERANCE, TRUTH_TOLERANCE);
         let chief0 = self.state_at(from)?;
         let truth = LvlhTruth::new(self.gravity, chief0, from, to, opts)?.with_deputy_lvlh(x0)?;
         let stm = propagate_lvlh_stm(&self.gravity, from, &chief0, to, &opts)?;
-        let times: Vec<f64> = (0..points)
+        let states = times.iter().map(|&t| truth.relative_at(t)).collect::<Result<Vec<_>>>()?;
+        let stm = times.iter().map(|&t| stm.stm_at(t)).collect::<Result<Vec<_>>>()?;
+        Ok(RelativeMotion { times, states, stm })
+    }
+
+    /// The chief and a deputy with LVLH state `x0` at `from`, propagated as in
+    /// [`KeplerChief::relative_motion`] (the same truth) and sampled at `points` times evenly
+    /// spaced on [from, to]: the chief's and the deputy's inertial states and the deputy's LVLH
+    /// state at each time.
+    pub fn tracks(&self, x0: &Vec6, from: f64, to: f64, points: usize) -> Result<Tracks> {
+        let times = sample_times(x0, from, to, points)?;
+        let opts = Options::with_tol(TRUTH_TOLERANCE, TRUTH_TOLERANCE);
+        let chief0 = self.state_at(from)?;
+        let truth = LvlhTruth::new(self.gravity, chief0, from, to, opts)?.with_deputy_lvlh(x0)?;
+        let (mut chief, mut deputy, mut relative) = (Vec::new(), Vec::new(), Vec::new());
+        for &t in &times {
+            chief.push(truth.chief_at(t)?);
+            deputy.push(truth.deputy_at(t)?);
+            relative.push(truth.relative_at(t)?);
+        }
+        Ok(Tracks { times, chief, deputy, relative })
+    }
+}
+
+/// The checked span of a sampled propagation: a finite relative state and times, to != from,
+/// and `points` >= 2 times evenly spaced on [from, to] (both ends exactly).
+fn sample_times(x0: &Vec6, from: f64, to: f64, points: usize) -> Result<Vec<f64>> {
+    require_finite("start time", from)?;
+    require_finite("end time", to)?;
+    for k in 0..6 {
+        require_finite("relative state", x0[k])?;
+    }
+    if to == from || points < 2 {
+        return Err(Error::invalid(
+            "propagation span",
+            format!("from = {from} s to = {to} s with {points} points: needs to != from and at least 2 points"),
+        ));
+    }
+    let times: Vec<f64> =
+        (0..points)
             .map(|k| {
                 if k + 1 == points {
                     to
@@ -272,10 +312,20 @@ impl KeplerChief {
                 }
             })
             .collect();
-        let states = times.iter().map(|&t| truth.relative_at(t)).collect::<Result<Vec<_>>>()?;
-        let stm = times.iter().map(|&t| stm.stm_at(t)).collect::<Result<Vec<_>>>()?;
-        Ok(RelativeMotion { times, states, stm })
-    }
+    Ok(times)
+}
+
+/// A chief and one deputy sampled together ([`KeplerChief::tracks`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracks {
+    /// Sample times, s.
+    pub times: Vec<f64>,
+    /// The chief's inertial state (km, km/s) at each time.
+    pub chief: Vec<Vec6>,
+    /// The deputy's inertial state (km, km/s) at each time.
+    pub deputy: Vec<Vec6>,
+    /// The deputy's LVLH state (km, km/s; velocity seen in the frame) at each time.
+    pub relative: Vec<Vec6>,
 }
 
 #[cfg(test)]
