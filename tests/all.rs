@@ -11,6 +11,7 @@ mod cr3bp_bindings;
 mod cr3bp_core;
 mod cr3bp_families;
 mod cr3bp_floquet;
+mod export_formats;
 mod floquet_configurations;
 mod floquet_orbits;
 mod fuzz;

@@ -123,6 +123,7 @@ script_tests! {
     kepler_leo_formation: "kepler/leo_formation.rhai";
     kepler_sso_j2_day: "kepler/sso_j2_day.rhai";
     kepler_heo_reconfiguration: "kepler/heo_reconfiguration.rhai";
+    export_oem_and_csv: "export/oem_and_csv.rhai";
 }
 
 fn rhai_files(dir: &Path, out: &mut Vec<PathBuf>) {

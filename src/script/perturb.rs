@@ -368,7 +368,8 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
         engine,
         "to_csv",
         ["h: ConstantsHistory", "string"],
-        "CSV text: t,c1..c6,x,y,z,xdot,ydot,zdot,segment.",
+        "CSV text: header t_s,c1_km..c6_km,x_km,y_km,z_km,xdot_km_s,ydot_km_s,zdot_km_s,segment \
+        and one row per sample (full precision, no comment lines).",
         |h: &mut ConstantsHistory| Ok(export::history_csv(&h.0))
     );
     reg!(
@@ -382,6 +383,19 @@ pub fn register(engine: &mut Engine, session: &Rc<Session>) {
             "csv",
             export::history_csv(&h.0).as_bytes()
         )
+    );
+    reg!(
+        engine,
+        "write_json",
+        ["h: ConstantsHistory", "file: string", "string"],
+        "Write the history as JSON (label, units, frame, names, columns, t, constants, states, \
+        segment, reinit) into the output folder; returns the path.",
+        session,
+        |h: &mut ConstantsHistory, file: &str| {
+            let text = serde_json::to_string_pretty(&export::history_json(&h.0))
+                .map_err(|e| runtime_error(e.to_string()))?;
+            session.write_output(file, "json", text.as_bytes())
+        }
     );
     // h1 - h2: sample by sample; h - c: a constant vector (ModalConstants, Vec or array)
     // subtracted from every sample, e.g. `h - h.first` for the changes.

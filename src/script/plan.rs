@@ -319,8 +319,9 @@ Apply the burns in the nonlinear CR3BP about a target whose rotating-frame state
 Options: from (default the epoch), to, points (as for Kepler chiefs), frame (\"rotating\" \
 default, or \"lvlh\": the modes' relative-state frame).";
 
-const TO_CSV_DOC: &str = "Write the burns as CSV (t, dv_x, dv_y, dv_z, dv, dc1..dc6) into the \
-output folder; returns the path.";
+const TO_CSV_DOC: &str = "Write the burns as CSV into the output folder; returns the path. \
+Header t_s,dv_x_km_s,dv_y_km_s,dv_z_km_s,dv_km_s,dc1_km..dc6_km (t_tu, .._lu_tu, .._lu for a \
+CR3BP plan), one row per burn, numbers at full precision; the rest is in the JSON form.";
 
 const TO_JSON_DOC: &str = "Write the plan as JSON (burns, constants, total, warnings, and the \
 optimiser's certificate) into the output folder.";
@@ -615,42 +616,9 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
             Ok(p.plan().total_dv() * system.vu() * 1000.0)
         }
     );
-    reg!(
-        engine,
-        "to_csv",
-        ["plan: ManeuverPlan", "file: string", "string"],
-        TO_CSV_DOC,
-        session,
-        |p: &mut ManeuverPlan, file: &str| {
-            session.write_output(file, "csv", export::plan_csv(p.plan(), &p.units()).as_bytes())
-        }
-    );
-    reg!(
-        engine,
-        "to_json",
-        ["plan: ManeuverPlan", "file: string", "string"],
-        TO_JSON_DOC,
-        session,
-        |p: &mut ManeuverPlan, file: &str| {
-            let mut json = export::plan_json(p.plan(), &p.units());
-            if let Solution::Impulsive(c) = &p.solution {
-                let active: Vec<f64> = c.active.iter().map(|&j| c.times[j]).collect();
-                json["certificate"] = serde_json::json!({
-                    "cost_primal": c.cost_primal, "cost_dual": c.cost_dual, "gap": c.gap,
-                    "eta": c.eta.iter().copied().collect::<Vec<f64>>(),
-                    "active_times": active,
-                    "eq63_residual": c.eq63_residual, "status": c.status,
-                    "iterations": c.iterations,
-                });
-            }
-            if let Some(t) = p.two_burn() {
-                json["condition"] = serde_json::json!(t.condition);
-            }
-            let text =
-                serde_json::to_string_pretty(&json).map_err(|e| runtime_error(e.to_string()))?;
-            session.write_output(file, "json", text.as_bytes())
-        }
-    );
+    for (csv_name, json_name) in [("to_csv", "to_json"), ("write_csv", "write_json")] {
+        register_plan_files(engine, session, csv_name, json_name);
+    }
     reg!(
         engine,
         to_string,
@@ -658,4 +626,53 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         "The burns as a table.",
         |p: &mut ManeuverPlan| { Ok(p.to_string()) }
     );
+}
+
+/// The plan as JSON: [`export::plan_json`] and the optimiser's certificate or the two-burn
+/// condition.
+fn plan_json(p: &ManeuverPlan) -> serde_json::Value {
+    let mut json = export::plan_json(p.plan(), &p.units());
+    if let Solution::Impulsive(c) = &p.solution {
+        let active: Vec<f64> = c.active.iter().map(|&j| c.times[j]).collect();
+        json["certificate"] = serde_json::json!({
+            "cost_primal": c.cost_primal, "cost_dual": c.cost_dual, "gap": c.gap,
+            "eta": c.eta.iter().copied().collect::<Vec<f64>>(),
+            "active_times": active,
+            "eq63_residual": c.eq63_residual, "status": c.status,
+            "iterations": c.iterations,
+        });
+    }
+    if let Some(t) = p.two_burn() {
+        json["condition"] = serde_json::json!(t.condition);
+    }
+    json
+}
+
+/// `plan.to_csv(file)` / `plan.to_json(file)` and their `write_` names (one body each).
+fn register_plan_files(
+    engine: &mut Engine,
+    session: &Rc<Session>,
+    csv_name: &'static str,
+    json_name: &'static str,
+) {
+    let s = session.clone();
+    rhai::FuncRegistration::new(csv_name)
+        .with_params_info(["plan: ManeuverPlan", "file: string", "string"])
+        .with_comments(crate::script::doc_comments(TO_CSV_DOC))
+        .register_into_engine(engine, move |p: &mut ManeuverPlan, file: &str| {
+            crate::script::errors::guard(csv_name, || {
+                s.write_output(file, "csv", export::plan_csv(p.plan(), &p.units()).as_bytes())
+            })
+        });
+    let s = session.clone();
+    rhai::FuncRegistration::new(json_name)
+        .with_params_info(["plan: ManeuverPlan", "file: string", "string"])
+        .with_comments(crate::script::doc_comments(TO_JSON_DOC))
+        .register_into_engine(engine, move |p: &mut ManeuverPlan, file: &str| {
+            crate::script::errors::guard(json_name, || {
+                let text = serde_json::to_string_pretty(&plan_json(p))
+                    .map_err(|e| runtime_error(e.to_string()))?;
+                s.write_output(file, "json", text.as_bytes())
+            })
+        });
 }
