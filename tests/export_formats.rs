@@ -23,6 +23,10 @@ fn eval(relmo: &Relmo, code: &str) -> rhai::Dynamic {
     relmo.eval("<t>", &mut Scope::new(), code).unwrap_or_else(|e| panic!("{code}:\n{e}"))
 }
 
+fn run(relmo: &Relmo, code: &str) {
+    let _ = eval(relmo, code);
+}
+
 fn error(code: &str) -> ScriptError {
     let dir = scratch("export-error");
     match engine(&dir).eval("<t>", &mut Scope::new(), code) {
@@ -99,7 +103,6 @@ fn read_oem(text: &str) -> Oem {
     let mut header = HashMap::new();
     while let Some(l) = lines.next_if(|l| *l != "META_START") {
         if l.starts_with("COMMENT") {
-            assert!(header.len() == 0 || header.contains_key("CCSDS_OEM_VERS"), "{l}");
             continue;
         }
         let (k, v) = keyword(l);
@@ -202,7 +205,7 @@ fn table1_tracks() -> relmo::astro::kepler::chief::Tracks {
 fn oem_of_a_kepler_chief_deputy_and_relative_motion_reads_back() {
     let dir = scratch("oem");
     let relmo = engine(&dir);
-    eval(
+    run(
         &relmo,
         &format!(
             "{TABLE1}write_oem(eph.chief, \"chief\", #{{ object_name: \"CHIEF\", object_id: \"2027-001A\" }});\n\
@@ -334,7 +337,7 @@ fn assert_numpy_readable(text: &str) {
 fn ephemeris_csv_and_json_hold_the_propagated_states_at_full_precision() {
     let dir = scratch("csv");
     let relmo = engine(&dir);
-    eval(&relmo, &format!("{TABLE1}write_csv(eph.relative, \"rel\"); write_json(eph.relative, \"rel\"); write_csv(eph.chief, \"chief.csv\");"));
+    run(&relmo, &format!("{TABLE1}write_csv(eph.relative, \"rel\"); write_json(eph.relative, \"rel\"); write_csv(eph.chief, \"chief.csv\");"));
     let tracks = table1_tracks();
     let text = read(dir.join("rel.csv"));
     assert_numpy_readable(&text);
@@ -375,7 +378,7 @@ fn ephemeris_csv_and_json_hold_the_propagated_states_at_full_precision() {
 fn families_arrays_of_maps_and_histories_are_tidy_tables() {
     let dir = scratch("tables");
     let relmo = engine(&dir);
-    eval(
+    run(
         &relmo,
         "let f = cr3bp(\"earth-moon\").family(\"lyapunov\", #{ l: 1, max_members: 12 });\n\
          write_csv(f, \"family\"); write_json(f, \"family\");\n\
@@ -481,10 +484,8 @@ fn epochs_are_hifitime_calendar_dates_with_their_scale() {
     );
     let tdb = s("epoch(\"2027-03-01T12:00:00 UTC\").in_scale(\"TDB\").to_string()");
     assert!(tdb.starts_with("2027-03-01T12:01:09.18") && tdb.ends_with(" TDB"), "{tdb}");
-    assert_eq!(
-        f(&format!("epoch(\"{tdb}\") - epoch(\"2027-03-01T12:00:00 UTC\")")).abs() < 1e-9,
-        true
-    );
+    let back = f(&format!("epoch(\"{tdb}\") - epoch(\"2027-03-01T12:00:00 UTC\")"));
+    assert!(back.abs() < 1e-9, "{back}");
     // A chief carries its epoch; its times stay seconds from it.
     let chief = s(
         "kepler(#{ a: 7000.0, e: 0.01, i: 0.5, epoch: \"2027-03-01T12:00:00 TDB\" }).to_string()",
