@@ -316,8 +316,14 @@ fn plan_history_and_exports() {
     assert!((b * plan.burns[0].dv - plan.burns[0].dc).norm() < 1e-15);
     let units = relmo::export::Units::KEPLER;
     let csv = relmo::export::plan_csv(plan, &units);
-    assert_eq!(csv.lines().count(), plan.count() + 2);
-    assert!(csv.starts_with("# units: t s, dv km/s"), "{csv}");
+    // One header row with units, one row per burn, no comment lines.
+    assert_eq!(csv.lines().count(), plan.count() + 1);
+    assert!(csv.starts_with("t_s,dv_x_km_s,dv_y_km_s,dv_z_km_s,dv_km_s,dc1_km,"), "{csv}");
+    assert!(!csv.contains('#'), "{csv}");
+    let second: Vec<f64> =
+        csv.lines().nth(1).unwrap().split(',').map(|c| c.parse().unwrap()).collect();
+    assert_eq!(second[0], first);
+    assert_eq!(second[1], plan.burns[0].dv[0]);
     let json = relmo::export::plan_json(plan, &units);
     assert_eq!(json["count"], plan.count());
     assert_eq!(json["units"]["dv"], "km/s");

@@ -234,9 +234,15 @@ mod bindings {
             eval("chief.osculating(x0, #{ orbits: 3, points: 300, modes: \"spherical\" }).correlation(4, 5)").unwrap();
         assert!(corr.parse::<f64>().unwrap() < -0.95, "{corr}");
         let csv = eval("chief.osculating(x0, #{ points: 3 }).to_csv()").unwrap();
-        assert!(csv.contains("t,c1,c2,c3,c4,c5,c6,x,y,z,xdot,ydot,zdot,segment"), "{csv}");
-        assert_eq!(csv.lines().count(), 6, "{csv}");
-        assert!(csv.contains("# units: t s, c1..c6 km"), "{csv}");
+        assert!(
+            csv.starts_with(
+                "t_s,c1_km,c2_km,c3_km,c4_km,c5_km,c6_km,x_km,y_km,z_km,xdot_km_s,ydot_km_s,\
+                 zdot_km_s,segment\n"
+            ),
+            "{csv}"
+        );
+        assert_eq!(csv.lines().count(), 4, "{csv}");
+        assert!(!csv.contains('#'), "{csv}");
         let n = eval(
             "let h = chief.osculating(x0, #{ reinit_every: 0.5, points: 11 }); h.reinit.len()",
         );
