@@ -133,7 +133,14 @@ fn split_date(date: &str) -> Option<[u64; 7]> {
 
 /// The epoch `t` seconds after `epoch`, in `epoch`'s scale: elapsed SI seconds for UTC
 /// (through TAI, so leap seconds count), seconds of the scale otherwise.
+///
+/// hifitime's TAI -> UTC conversion reads the second before a leap second (and the leap
+/// second itself) one second early, so a UTC sample inside that second prints one second
+/// off; t = 0 returns `epoch` itself.
 pub fn at(epoch: Epoch, t: f64) -> Epoch {
+    if t == 0.0 {
+        return epoch;
+    }
     let d = Duration::from_seconds(t);
     if epoch.time_scale == TimeScale::UTC {
         (epoch.to_time_scale(TimeScale::TAI) + d).to_time_scale(TimeScale::UTC)

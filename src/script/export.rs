@@ -353,7 +353,7 @@ const JPL_DOC: &str = "Read a file saved from JPL's Three-Body Periodic Orbits A
     name, no `..`). Returns an array of Orbit of that system (the named system when mass \
     ratio and units match one, e.g. earth-moon-jpl; else a custom one), each corrected from \
     the row's state and period (holding the period) and keeping the published values in \
-    `orbit.published` (#{ row, period (TU), period_days, jacobi, stability, state }). A file \
+    `orbit.published` (#{ period (TU), period_days, jacobi, stability, state }). A file \
     not in that format is refused naming the field and the row.";
 
 fn jpl_orbits(place: &ScriptPlace, name: &str) -> RhaiResult<Array> {
