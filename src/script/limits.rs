@@ -157,16 +157,26 @@ pub fn register_sized_builtins(engine: &mut Engine) {
         }
         Ok(())
     });
-    engine.register_fn("blob", |len: INT| -> RhaiResult<Blob> {
-        let n = more(len, 0);
-        reserve("blob", n)?;
-        Ok(vec![0; n])
-    });
+    engine.register_fn("blob", |len: INT| -> RhaiResult<Blob> { filled_blob(len, 0) });
     engine.register_fn("blob", |len: INT, value: INT| -> RhaiResult<Blob> {
-        let n = more(len, 0);
-        reserve("blob", n)?;
-        Ok(vec![(value & 0xff) as u8; n])
+        filled_blob(len, (value & 0xff) as u8)
     });
+}
+
+/// A blob of `len` bytes of `byte`, filled in chunks that poll the run's budget: writing a
+/// few GiB within the memory limit takes seconds, and Ctrl-C or --timeout must stop it.
+fn filled_blob(len: INT, byte: u8) -> RhaiResult<Blob> {
+    const CHUNK: usize = 1 << 24;
+    let n = usize::try_from(len).unwrap_or(0);
+    reserve("blob", n)?;
+    let mut b = Blob::with_capacity(n);
+    while b.len() < n {
+        interrupt::check()
+            .map_err(|stop| runtime_error(format!("blob: {}", super::errors::stopped(&stop))))?;
+        let k = CHUNK.min(n - b.len());
+        b.resize(b.len() + k, byte);
+    }
+    Ok(b)
 }
 
 /// The pairs of `n` candidate times `two_burn_scan` evaluates, refused above
