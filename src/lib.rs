@@ -8,4 +8,5 @@ pub mod memory;
 pub mod output;
 pub mod plot;
 pub mod prelude;
+pub mod report;
 pub mod script;

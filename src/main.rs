@@ -38,6 +38,10 @@ enum Command {
         /// Folder for plots (created on demand).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Also write a self-contained HTML report of the run (source, checks, figures,
+        /// printed lines, timings, version) into this folder, as SCRIPT-NAME.html.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
         #[command(flatten)]
         budget: BudgetArgs,
     },
@@ -56,10 +60,11 @@ enum Command {
         /// The script (.rhai).
         file: PathBuf,
     },
-    /// List every registered function with its signature and doc comment.
+    /// Search the docs: functions by name and doc text, and the topics (frames, units).
     Doc {
-        /// Only functions whose name contains this text.
-        filter: Option<String>,
+        /// A topic (`frames`, `units`) or a word to search for in names and doc text
+        /// (case-insensitive); none lists every function and topic.
+        word: Option<String>,
     },
     /// Open the interactive REPL (the default with no command).
     Repl {
@@ -155,18 +160,46 @@ fn main() -> ExitCode {
     match cli.command {
         None => repl::run(Relmo::new(Settings::default())),
         Some(Command::Repl { out, budget }) => repl::run(Relmo::new(settings(out, budget))),
-        Some(Command::Run { file, out, budget }) => {
+        Some(Command::Run { file, out, report, budget }) => {
             let relmo = Relmo::new(settings(out, budget));
-            if let Err(e) = Relmo::read(&file) {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
+            let source = match Relmo::read(&file) {
+                Ok(text) => text,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if report.is_some() {
+                relmo.session.start_transcript();
             }
+            let (started, clock) = (std::time::SystemTime::now(), std::time::Instant::now());
             let result = relmo.run_file(&file);
+            let elapsed = clock.elapsed();
             let checks = relmo.checks();
             // The process ends here: freeing the engine's thousands of functions is wasted.
             std::mem::forget(relmo);
             if !checks.is_empty() {
                 println!("\n{}", table(&checks));
+            }
+            if let Some(dir) = report {
+                let transcript = relmo.session.transcript();
+                let page = relmo::report::html(&relmo::report::RunReport {
+                    script: &file,
+                    source: &source,
+                    checks: &checks,
+                    transcript: &transcript,
+                    error: result.as_ref().err().map(|e| e.to_string()),
+                    started,
+                    elapsed,
+                });
+                let name = report_name(&file);
+                match relmo::output::write(&dir, &name, "html", page.as_bytes()) {
+                    Ok(path) => eprintln!("report: {}", path.display()),
+                    Err(e) => {
+                        eprintln!("error: report: {e}");
+                        return ExitCode::from(1);
+                    }
+                }
             }
             match result {
                 Err(e) => {
@@ -224,17 +257,40 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Some(Command::Doc { filter }) => {
+        Some(Command::Doc { word }) => {
+            use relmo::script::docs::{self, Found};
             let relmo = Relmo::new(Settings::default());
-            let text = relmo.doc(filter.as_deref());
-            if text.is_empty() {
-                eprintln!("error: no function matches `{}`", filter.unwrap_or_default());
-                return ExitCode::from(1);
+            let functions = relmo.functions();
+            let found = match word.as_deref() {
+                None => Found::Text(docs::everything(&functions)),
+                Some(w) => docs::search(&functions, w),
+            };
+            match found {
+                Found::Text(text) => {
+                    print!("{text}");
+                    if !text.ends_with('\n') {
+                        println!();
+                    }
+                    ExitCode::SUCCESS
+                }
+                Found::Nothing { nearest } => {
+                    let word = word.unwrap_or_default();
+                    eprintln!("error: {}", docs::nothing_message(&word, &nearest));
+                    ExitCode::from(1)
+                }
             }
-            print!("{text}");
-            ExitCode::SUCCESS
         }
     }
+}
+
+/// The report's file name: the script's name without its extension, if that is a plain name.
+fn report_name(script: &std::path::Path) -> String {
+    script
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .filter(|s| !s.is_empty() && s.chars().all(|c| c.is_alphanumeric() || "-_.".contains(c)))
+        .unwrap_or("report")
+        .to_string()
 }
 
 #[cfg(test)]

@@ -127,6 +127,9 @@ impl Relmo {
             }),
         };
         let session = Rc::new(Session::new(settings.out_dir.clone()));
+        // `print` goes through the session, which keeps the lines for a report.
+        let printer = session.clone();
+        engine.on_print(move |line| printer.print(line));
         let place = Rc::new(RefCell::new(ScriptPlace::default()));
         let sources = Rc::new(RefCell::new(SourceMap::default()));
         engine.set_module_resolver(Resolver::new(place.clone(), sources.clone(), session.clone()));
@@ -469,7 +472,7 @@ fn record(
         return Err(runtime_error(format!("tol = {tol} must be >= 0")));
     }
     let row = make(label.to_string(), value, expected, tol);
-    println!("{}", row.line());
+    session.print(&row.line());
     let ok = row.ok();
     session.record_check(row);
     Ok(ok)

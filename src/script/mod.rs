@@ -13,7 +13,7 @@
 //! | [`options`] | option maps: numbers, counts, pixels, sizes, one meaning each |
 //! | [`finite`] | no silent NaN: every result checked, finite inputs, times near the epoch |
 //! | [`vecmat`] | the functions and operators of `Vec` and `Mat` |
-//! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps` |
+//! | [`units`] | `deg`, `rad2deg`, `days`, `hours`, `mps`, `to_mps`; `fmt` for labels |
 //! | [`cr3bp`] | `cr3bp(name)`: CR3BP systems, libration points, propagation, Jacobi |
 //! | [`kepler`] | `kepler(#{...})`: Keplerian / J2 chiefs, exact deputies, LVLH STM |
 //! | [`modes`] | `Modes` (any fundamental solutions) and `ModalConstants` |
@@ -27,6 +27,7 @@
 //! | [`figures`] | `plot_orbit`, `plot_family`, `plot_constants`, `plot_modes` |
 //! | [`export`] | `epoch`, `Epoch`; `Ephemeris` (`chief.ephemeris`, `orbit.ephemeris`); `write_oem`, `write_csv`, `write_json`; `jpl_orbits` |
 //! | [`callbacks`] | `sort`, `sort_by`, `dedup` with a comparator that raise its errors |
+//! | [`docs`] | `relmo doc` and `:help`: search of names and doc text, the topics (frames, units) |
 //! | [`checks`] | `check` (paper) and `invariant` (self-consistency) rows and their closing tables |
 //! | [`resolver`] | `import`: embedded stdlib modules and files next to the script |
 //!
@@ -161,6 +162,7 @@ pub mod callbacks;
 pub mod checks;
 pub mod convert;
 pub mod cr3bp;
+pub mod docs;
 pub mod elements;
 pub mod engine;
 pub mod errors;

@@ -82,22 +82,77 @@ pub fn family(
     })
 }
 
+/// The progress line of a family build: on a terminal only (stderr), after the first second,
+/// labelled with the family and the member being computed, and cleared when the build ends
+/// (also on an error or an interrupt: the guard clears it when dropped).
+struct FamilyProgress {
+    bar: indicatif::ProgressBar,
+    tty: bool,
+    shown: bool,
+    start: Instant,
+    label: String,
+    /// The halo family first walks the planar Lyapunov family to its bifurcation; its member
+    /// count restarts when the halo branch begins.
+    seeking_start: bool,
+    last: usize,
+}
+
+impl FamilyProgress {
+    fn new(req: &FamilyRequest) -> Self {
+        let label = match req.kind {
+            FamilyKind::Dro => "dro family".to_string(),
+            FamilyKind::Halo => format!("halo L{} {} family", req.l, req.branch.name()),
+            kind => format!("{} L{} family", kind.name(), req.l),
+        };
+        FamilyProgress {
+            bar: indicatif::ProgressBar::hidden(),
+            tty: std::io::stderr().is_terminal(),
+            shown: false,
+            start: Instant::now(),
+            label,
+            seeking_start: req.kind == FamilyKind::Halo,
+            last: 0,
+        }
+    }
+
+    /// Member `n` of a family of at most `limit` members is being computed.
+    fn update(&mut self, n: usize, limit: usize) {
+        if self.seeking_start && n < self.last {
+            self.seeking_start = false;
+        }
+        self.last = n;
+        if !self.tty {
+            return;
+        }
+        if !self.shown && self.start.elapsed() > Duration::from_secs(1) {
+            let style = indicatif::ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner());
+            self.bar.set_style(style);
+            self.bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.bar.enable_steady_tick(Duration::from_millis(200));
+            self.shown = true;
+        }
+        if self.shown {
+            let what = if self.seeking_start {
+                format!("finding its start on the planar Lyapunov family, member {n}")
+            } else {
+                format!("member {n} (at most {limit})")
+            };
+            self.bar.set_message(format!("{}: {what}", self.label));
+        }
+    }
+}
+
+impl Drop for FamilyProgress {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 fn build_family(model: &Cr3bpModel, req: &FamilyRequest) -> RhaiResult<Rc<families::Family>> {
     let opts = req.options;
-    let start = Instant::now();
-    let bar = indicatif::ProgressBar::hidden();
-    let tty = std::io::stderr().is_terminal();
-    let mut shown = false;
-    let label = format!("{} family", req.kind.name());
-    let mut progress = |n: usize, total: usize| {
-        if !shown && tty && start.elapsed() > Duration::from_secs(1) {
-            bar.set_length(total as u64);
-            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            bar.set_message(label.clone());
-            shown = true;
-        }
-        bar.set_position(n as u64);
-    };
+    let mut bar = FamilyProgress::new(req);
+    let mut progress = |n: usize, total: usize| bar.update(n, total);
     let (m, l) = (*model, req.l);
     let f = match req.kind {
         FamilyKind::Halo => families::Family::halo(m, l, Branch::North, &opts, &mut progress),
@@ -106,7 +161,6 @@ fn build_family(model: &Cr3bpModel, req: &FamilyRequest) -> RhaiResult<Rc<famili
         FamilyKind::Dro => families::Family::dro(m, &opts, &mut progress),
     }
     .script()?;
-    bar.finish_and_clear();
     Ok(Rc::new(f))
 }
 

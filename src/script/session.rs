@@ -8,6 +8,7 @@ use crate::astro::elements::geometric::GeometricElements;
 use crate::astro::periodic::families::Family;
 use crate::astro::periodic::OrbitKind;
 use crate::plot::Render;
+use crate::report::Transcript;
 use rhai::{Module, Shared};
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -91,6 +92,8 @@ pub struct Session {
     families: RefCell<Cache<FamilyKey, Rc<Family>>>,
     geometric: RefCell<Cache<GeometricKey, Rc<GeometricElements>>>,
     modules: RefCell<Cache<String, Shared<Module>>>,
+    /// What the run printed and wrote, kept while a report is asked for.
+    transcript: RefCell<Option<Transcript>>,
 }
 
 impl Session {
@@ -103,6 +106,7 @@ impl Session {
             geometric: RefCell::new(Cache::new(GEOMETRIC_CAPACITY)),
             // rhai's own limit on modules per engine bounds this one too.
             modules: RefCell::new(Cache::new(256)),
+            transcript: RefCell::new(None),
         }
     }
 
@@ -115,7 +119,31 @@ impl Session {
     /// folder, atomically; returns the path written. The one way bindings write files.
     pub fn write_output(&self, name: &str, ext: &str, bytes: &[u8]) -> RhaiResult<String> {
         let path = crate::output::write(&self.out_dir, name, ext, bytes).script()?;
-        Ok(path.display().to_string())
+        let path = path.display().to_string();
+        if let Some(t) = self.transcript.borrow_mut().as_mut() {
+            let svg = (ext == "svg").then(|| String::from_utf8_lossy(bytes));
+            t.file(&path, svg.as_deref());
+        }
+        Ok(path)
+    }
+
+    /// Print `line` on standard output (a script's `print`, a check's line), keeping it for
+    /// the report when one is asked for.
+    pub fn print(&self, line: &str) {
+        println!("{line}");
+        if let Some(t) = self.transcript.borrow_mut().as_mut() {
+            t.print(line);
+        }
+    }
+
+    /// Keep what is printed and written from now on, for a report ([`Session::transcript`]).
+    pub fn start_transcript(&self) {
+        *self.transcript.borrow_mut() = Some(Transcript::new());
+    }
+
+    /// What was printed and written since [`Session::start_transcript`] (empty without it).
+    pub fn transcript(&self) -> Transcript {
+        self.transcript.borrow().clone().unwrap_or_default()
     }
 
     /// Render `figure` and write it as SVG file `name` (see [`Session::write_output`]).
