@@ -93,7 +93,10 @@ fn units_lists_every_unit_with_the_functions_that_use_it() {
         assert!(!users_of(&text, unit).is_empty(), "unit {unit} has users:\n{text}");
     }
     let speed = users_of(&text, "km/s");
-    assert!(speed.contains(&"mps".to_string()) && speed.contains(&"to_mps".to_string()), "{speed:?}");
+    assert!(
+        speed.contains(&"mps".to_string()) && speed.contains(&"to_mps".to_string()),
+        "{speed:?}"
+    );
     assert!(users_of(&text, "LU").contains(&"lpoint".to_string()));
     assert!(users_of(&text, "days").contains(&"to_days".to_string()));
     // Whole words only: `km` does not list a function that only says km/s.
@@ -112,13 +115,9 @@ fn the_repl_help_reads_the_same_topics() {
     child.stdin.take().unwrap().write_all(b":help frames\n:help frmaes\n:help deg\n").unwrap();
     let out = child.wait_with_output().unwrap();
     let text = stdout(&out);
-    assert_eq!(
-        text.matches("P1 (mass 1 - mu) at (-mu, 0, 0)").count(),
-        1,
-        "frames once: {text}"
-    );
+    assert_eq!(text.matches("P1 (mass 1 - mu) at (-mu, 0, 0)").count(), 1, "frames once: {text}");
     assert!(text.contains("nearest names: frames"), "{text}");
-    assert!(text.contains("deg(degrees: float) -> float\n    Degrees to radians."), "{text}");
+    assert!(text.contains("deg(degrees: float) -> float\n    Degrees to radians:"), "{text}");
 }
 
 #[test]

@@ -81,7 +81,8 @@ impl Terminal {
             }
         });
         let mut t = Terminal { child, input, output, mark: 0, _dir: dir };
-        t.expect("relmo> ", 30.0);
+        t.expect("REPL", 30.0);
+        t.prompt("relmo> ", 30.0);
         Some(t)
     }
 
@@ -115,6 +116,43 @@ impl Terminal {
         }
     }
 
+    /// Wait for a fresh prompt `p` after the mark (the output has moved to a new line and
+    /// ends with the prompt, and stays so for a moment: the editor is waiting for keys, and
+    /// only then may keys be sent, since it drops what was typed ahead when it takes the
+    /// terminal). Returns the text from the mark, and moves the mark to the end.
+    fn prompt(&mut self, p: &str, seconds: f64) -> String {
+        let end = Instant::now() + Duration::from_secs_f64(seconds);
+        let mut seen: Option<(usize, Instant)> = None;
+        loop {
+            let text = self.text();
+            let from = self.mark.min(text.len());
+            let ready = text[from..].contains('\n') && text.ends_with(p);
+            match (ready, seen) {
+                (true, Some((len, since))) if len == text.len() => {
+                    if since.elapsed() > Duration::from_millis(150) {
+                        self.mark = text.len();
+                        return text[from..].to_string();
+                    }
+                }
+                (true, _) => seen = Some((text.len(), Instant::now())),
+                (false, _) => seen = None,
+            }
+            assert!(
+                Instant::now() < end,
+                "no fresh `{p}` prompt within {seconds} s; output after the mark:\n{}",
+                &text[from..]
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// Send a line and wait for the next prompt; returns what was shown in between.
+    fn line(&mut self, line: &str) -> String {
+        self.send(line);
+        self.send("\r");
+        self.prompt("relmo> ", 20.0)
+    }
+
     fn quit(mut self) {
         self.send(":quit\r");
         let end = Instant::now() + Duration::from_secs(10);
@@ -132,13 +170,10 @@ impl Terminal {
 #[test]
 fn tab_after_a_variable_lists_the_members_of_its_type_only() {
     let Some(mut t) = Terminal::start("pty-complete") else { return };
-    // Typed-ahead lines wait in the terminal until the REPL reads them; outputs are awaited
-    // by their text (the editor redraws the prompt as it echoes, so a prompt proves little).
-    t.send("let c = kepler(#{ a: 7000.0, e: 0.1, i: 0.5, f: 0.3 });\r");
+    t.line("let c = kepler(#{ a: 7000.0, e: 0.01, i: 0.5, f: 0.3 });");
     // Two Tabs: the first completes the common prefix (none), the second lists all.
     t.send("c.\t\t");
     let listed = t.expect("relmo> c.", 10.0);
-    let listed = listed.rsplit("c.").nth(1).unwrap_or(&listed).to_string();
     for member in ["mean_motion", "state_at", "period", "raan", "stm"] {
         assert!(listed.contains(member), "Kepler member `{member}` listed:\n{listed}");
     }
@@ -148,8 +183,9 @@ fn tab_after_a_variable_lists_the_members_of_its_type_only() {
         assert!(!listed.contains(other), "`{other}` is not a Kepler member:\n{listed}");
     }
     // One candidate: completed in place. The value is the mean motion sqrt(mu / a^3).
-    t.send("mean_mo\t\r");
-    let shown = t.expect("\nrelmo> ", 10.0);
+    t.send("mean_mo\t");
+    t.expect("mean_motion", 10.0);
+    let shown = t.line("");
     let value: f64 = shown
         .lines()
         .filter_map(|l| l.trim().parse().ok())
@@ -158,12 +194,13 @@ fn tab_after_a_variable_lists_the_members_of_its_type_only() {
     let n = (398600.4418f64 / 7000f64.powi(3)).sqrt();
     assert!((value - n).abs() < 1e-6 * n, "n = {value}, expected {n}");
     // A map variable offers its keys.
-    t.send("let m = #{ alpha_key: 1, beta_key: 2 };\r");
+    t.line("let m = #{ alpha_key: 1, beta_key: 2 };");
     t.send("m.\t\t");
     let listed = t.expect("relmo> m.", 10.0);
     assert!(listed.contains("alpha_key") && listed.contains("beta_key"), "{listed}");
     assert!(!listed.contains("mean_motion"), "{listed}");
     t.send("\u{3}");
+    t.prompt("relmo> ", 10.0);
     t.quit();
 }
 
@@ -171,35 +208,35 @@ fn tab_after_a_variable_lists_the_members_of_its_type_only() {
 fn open_input_continues_with_a_prompt_and_ctrl_d_drops_it() {
     let Some(mut t) = Terminal::start("pty-continue") else { return };
     t.send("let x = [1.5,\r");
-    t.expect("...> ", 10.0);
-    t.send("2.5];\r");
-    t.send("x[0] + x[1]\r");
-    t.expect("\n4.0\n", 10.0);
+    t.prompt("...> ", 10.0);
+    t.line("2.5];");
+    let out = t.line("x[0] + x[1]");
+    assert!(out.contains("\n4.0\n"), "{out}");
     // Ctrl-D on a continuation line drops the open input and stays in the REPL.
     t.send("let y = [\r");
-    t.expect("...> ", 10.0);
+    t.prompt("...> ", 10.0);
     t.send("\u{4}");
-    t.expect("(open input dropped)", 10.0);
-    t.send("y\r");
-    t.expect("Variable not found: y", 10.0);
+    let out = t.prompt("relmo> ", 10.0);
+    assert!(out.contains("(open input dropped)"), "{out}");
+    let out = t.line("y");
+    assert!(out.contains("Variable not found: y"), "{out}");
     t.quit();
 }
 
 #[test]
 fn an_import_stays_in_force_for_later_lines() {
     let Some(mut t) = Terminal::start("pty-import") else { return };
-    t.send("import \"units\" as u;\r");
-    t.send("u::to_minutes(150.0)\r");
-    t.expect("\n2.5\n", 10.0);
+    t.line("import \"units\" as u;");
+    let out = t.line("u::to_minutes(150.0)");
+    assert!(out.contains("\n2.5\n"), "{out}");
     // Still in force two lines later.
-    t.send("let k = u::km(3.0);\r");
-    t.send("u::to_m(k)\r");
-    t.expect("\n3000.0\n", 10.0);
-    t.send(":clear\r");
-    t.expect("cleared", 10.0);
-    t.send("u::km(1.0)\r");
-    let out = t.expect("error: ", 10.0);
-    assert!(!out.contains("\n1.0\n"), "after :clear the import is gone: {out}");
+    t.line("let k = u::km(3.0);");
+    let out = t.line("u::to_m(k)");
+    assert!(out.contains("\n3000.0\n"), "{out}");
+    let out = t.line(":clear");
+    assert!(out.contains("cleared"), "{out}");
+    let out = t.line("u::km(1.0)");
+    assert!(out.contains("error: ") && !out.contains("\n1.0\n"), "after :clear it is gone: {out}");
     t.quit();
 }
 
@@ -222,8 +259,9 @@ fn ctrl_c_stops_a_long_family_build_and_returns_to_the_prompt() {
     eprintln!("Ctrl-C to `interrupted`: {:.0} ms", latency.as_secs_f64() * 1e3);
     // About 100 ms is the aim; the bound leaves room for a loaded machine.
     assert!(latency < Duration::from_secs(2), "interrupted after {latency:?}");
+    t.prompt("relmo> ", 10.0);
     // The session still works.
-    t.send("1 + 2\r");
-    t.expect("\n3\n", 10.0);
+    let out = t.line("1 + 2");
+    assert!(out.contains("\n3\n"), "{out}");
     t.quit();
 }

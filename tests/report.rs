@@ -130,9 +130,14 @@ fn the_report_is_well_formed_and_holds_the_run() {
 
     // Check tables: rows with pass/fail classes, the failure marked.
     let paper = by_id(&els, "paper-checks");
-    let rows: Vec<&Element> =
-        els.iter().enumerate().filter(|(k, e)| e.name == "tr" && inside(&els, *k, paper)).map(|x| x.1).collect();
-    let classes: Vec<&str> = rows.iter().filter_map(|r| r.attrs.get("class").map(String::as_str)).collect();
+    let rows: Vec<&Element> = els
+        .iter()
+        .enumerate()
+        .filter(|(k, e)| e.name == "tr" && inside(&els, *k, paper))
+        .map(|x| x.1)
+        .collect();
+    let classes: Vec<&str> =
+        rows.iter().filter_map(|r| r.attrs.get("class").map(String::as_str)).collect();
     assert_eq!(classes, ["pass", "fail"], "header row has no class");
     let cells: Vec<&str> = els
         .iter()
@@ -143,27 +148,42 @@ fn the_report_is_well_formed_and_holds_the_run() {
     assert!(cells.contains(&"a failing check &lt;tag&gt;"), "{cells:?}");
     assert!(cells.contains(&"FAILED") && cells.contains(&"ok"), "{cells:?}");
     let invariants = by_id(&els, "self-consistency-checks");
-    assert!(els.iter().enumerate().any(|(k, e)| e.name == "td" && e.text == "1 + 1" && inside(&els, k, invariants)));
+    assert!(els
+        .iter()
+        .enumerate()
+        .any(|(k, e)| e.name == "td" && e.text == "1 + 1" && inside(&els, k, invariants)));
 
     // The figure, inlined: an <svg> inside a <figure>, its title escaped by the renderer.
     let figure = by_id(&els, "figure-1");
     let svg = els.iter().position(|e| e.name == "svg").expect("an inlined svg");
     assert!(inside(&els, svg, figure));
     assert!(html.contains("a &lt;title&gt; &amp; more"), "figure title escaped");
-    assert!(!html.contains("<img") && !html.contains("src=") && !html.contains("href="), "no external assets");
+    assert!(
+        !html.contains("<img") && !html.contains("src=") && !html.contains("href="),
+        "no external assets"
+    );
 
     // Every printed line, escaped, in order, with check lines among them.
     let output = by_id(&els, "output");
     let printed: Vec<&str> = els
         .iter()
         .enumerate()
-        .filter(|(k, e)| e.attrs.get("class").map(String::as_str) == Some("text") && inside(&els, *k, output))
+        .filter(|(k, e)| {
+            e.attrs.get("class").map(String::as_str) == Some("text") && inside(&els, *k, output)
+        })
         .map(|(_, e)| e.text.as_str())
         .collect();
     assert_eq!(printed.len(), 6, "{printed:?}");
     assert_eq!(printed[0], "x &lt; y &amp; &quot;z&quot; &gt; &#39;w&#39;");
-    assert_eq!(printed[1], "control \\u{1} character", "a control character XML forbids is shown, not written");
-    assert!(printed[2].starts_with("check Table 9 n (made up, passes): relmo 0.00107"), "{}", printed[2]);
+    assert_eq!(
+        printed[1], "control \\u{1} character",
+        "a control character XML forbids is shown, not written"
+    );
+    assert!(
+        printed[2].starts_with("check Table 9 n (made up, passes): relmo 0.00107"),
+        "{}",
+        printed[2]
+    );
     assert_eq!(printed[5], "done");
 
     // The source with line numbers, every line.
@@ -171,13 +191,17 @@ fn the_report_is_well_formed_and_holds_the_run() {
     let numbers: Vec<&str> = els
         .iter()
         .enumerate()
-        .filter(|(k, e)| e.attrs.get("class").map(String::as_str) == Some("ln") && inside(&els, *k, source))
+        .filter(|(k, e)| {
+            e.attrs.get("class").map(String::as_str) == Some("ln") && inside(&els, *k, source)
+        })
         .map(|(_, e)| e.text.as_str())
         .collect();
     let lines = SCRIPT.lines().count();
     assert_eq!(numbers.len(), lines);
     assert_eq!(numbers.last().copied(), Some(lines.to_string().as_str()));
-    assert!(html.contains("// A report test: markup in strings must be escaped &lt;b&gt;&amp;amp;&lt;/b&gt;."));
+    assert!(html.contains(
+        "// A report test: markup in strings must be escaped &lt;b&gt;&amp;amp;&lt;/b&gt;."
+    ));
 
     // Version, revision, status and times.
     assert!(html.contains(&format!("<th>relmo version</th><td>{}</td>", env!("CARGO_PKG_VERSION"))));
@@ -189,7 +213,10 @@ fn the_report_is_well_formed_and_holds_the_run() {
         .filter(|o| o.status.success())
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     let shown = rev.as_deref().unwrap_or("unknown");
-    assert!(html.contains(&format!("<th>git revision</th><td><code>{shown}</code>")), "revision {shown}");
+    assert!(
+        html.contains(&format!("<th>git revision</th><td><code>{shown}</code>")),
+        "revision {shown}"
+    );
     assert!(html.contains("<span class=\"status fail\">1 check(s) failed</span>"));
     let wall = html.split("<th>wall time</th><td>").nth(1).unwrap();
     let seconds: f64 = wall.split(" s<").next().unwrap().parse().unwrap();
