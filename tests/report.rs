@@ -101,7 +101,7 @@ fn texts_push(out: &mut [Element], stack: &[usize], raw: &str) {
     }
 }
 
-fn by_id<'a>(els: &'a [Element], id: &str) -> usize {
+fn by_id(els: &[Element], id: &str) -> usize {
     els.iter()
         .position(|e| e.attrs.get("id").map(String::as_str) == Some(id))
         .unwrap_or_else(|| panic!("no element with id {id}"))
