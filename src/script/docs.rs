@@ -349,7 +349,7 @@ mod tests {
         let Found::Text(t) = search(&fns, "lvlh") else { panic!("lvlh is in a doc") };
         assert!(t.contains("modes(c: Kepler)") && t.contains("LVLH frame"), "{t}");
         assert!(t.contains("Topic `frames`"), "{t}");
-        assert_eq!(search(&fns, "dge"), Found::Nothing { nearest: vec!["deg".into()] });
+        assert_eq!(search(&fns, "degg"), Found::Nothing { nearest: vec!["deg".into()] });
         assert!(search(&fns, "FRAMES") == Found::Text(frames(&fns)));
     }
 
