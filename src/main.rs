@@ -176,8 +176,6 @@ fn main() -> ExitCode {
             let result = relmo.run_file(&file);
             let elapsed = clock.elapsed();
             let checks = relmo.checks();
-            // The process ends here: freeing the engine's thousands of functions is wasted.
-            std::mem::forget(relmo);
             if !checks.is_empty() {
                 println!("\n{}", table(&checks));
             }
@@ -201,6 +199,8 @@ fn main() -> ExitCode {
                     }
                 }
             }
+            // The process ends here: freeing the engine's thousands of functions is wasted.
+            std::mem::forget(relmo);
             match result {
                 Err(e) => {
                     eprintln!("error: {e}");
