@@ -491,6 +491,25 @@ fn read_line(input: &mut impl BufRead, number: usize) -> Line {
     }
 }
 
+/// Add `line` to the open input: the whole input once it is complete (or a `:` command),
+/// None while it is still open or after it passed the size limit (dropped, with a message).
+fn gather(parser: &Engine, buffer: &mut String, line: &str) -> Option<String> {
+    if buffer.len() + line.len() > MAX_SCRIPT_BYTES {
+        eprintln!(
+            "error: <repl>: unfinished input longer than the limit of {MAX_SCRIPT_BYTES} bytes; \
+             dropped"
+        );
+        buffer.clear();
+        return None;
+    }
+    buffer.push_str(line);
+    buffer.push('\n');
+    if !buffer.trim_start().starts_with(':') && is_incomplete(parser, buffer) {
+        return None;
+    }
+    Some(std::mem::take(buffer))
+}
+
 fn piped(session: &mut Session) -> ExitCode {
     let parser = Engine::new_raw();
     let mut buffer = String::new();
@@ -504,20 +523,9 @@ fn piped(session: &mut Session) -> ExitCode {
                 continue;
             }
         };
-        if buffer.len() + line.len() > MAX_SCRIPT_BYTES {
-            eprintln!(
-                "error: <repl>: unfinished input longer than the limit of {MAX_SCRIPT_BYTES} \
-                 bytes; dropped"
-            );
-            buffer.clear();
+        let Some(input) = gather(&parser, &mut buffer, &line) else {
             continue;
-        }
-        buffer.push_str(&line);
-        buffer.push('\n');
-        if !buffer.trim_start().starts_with(':') && is_incomplete(&parser, &buffer) {
-            continue;
-        }
-        let input = std::mem::take(&mut buffer);
+        };
         let step = session.handle(&input);
         let _ = std::io::stdout().flush();
         if let Step::Quit = step {
@@ -563,20 +571,9 @@ fn interactive(session: &mut Session, words: Vec<String>) -> ExitCode {
         match editor.readline(prompt) {
             Ok(line) => {
                 bad_inputs = 0;
-                if buffer.len() + line.len() > MAX_SCRIPT_BYTES {
-                    eprintln!(
-                        "error: <repl>: unfinished input longer than the limit of \
-                         {MAX_SCRIPT_BYTES} bytes; dropped"
-                    );
-                    buffer.clear();
+                let Some(input) = gather(&parser, &mut buffer, &line) else {
                     continue;
-                }
-                buffer.push_str(&line);
-                buffer.push('\n');
-                if !buffer.trim_start().starts_with(':') && is_incomplete(&parser, &buffer) {
-                    continue;
-                }
-                let input = std::mem::take(&mut buffer);
+                };
                 let _ = editor.add_history_entry(input.trim_end());
                 if let Step::Quit = session.handle(&input) {
                     break;

@@ -172,7 +172,7 @@ fn units(functions: &[FunctionDoc]) -> String {
 }
 
 /// One function's entry: its signature, then its doc indented.
-fn entry(out: &mut String, f: &FunctionDoc) {
+pub fn entry(out: &mut String, f: &FunctionDoc) {
     out.push_str(&f.signature);
     out.push('\n');
     for line in f.doc.lines() {

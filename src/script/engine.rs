@@ -313,13 +313,7 @@ impl Relmo {
             if filter.is_some_and(|p| !f.name.contains(p)) {
                 continue;
             }
-            out.push_str(&f.signature);
-            out.push('\n');
-            for line in f.doc.lines() {
-                out.push_str("    ");
-                out.push_str(line);
-                out.push('\n');
-            }
+            super::docs::entry(&mut out, &f);
         }
         out
     }
