@@ -245,12 +245,17 @@ fn ctrl_c_stops_a_long_family_build_and_returns_to_the_prompt() {
     let Some(mut t) = Terminal::start("pty-interrupt") else { return };
     // Many vertical Lyapunov families (about 2 s each, a distinct member limit each, so none
     // comes from the cache): the work is native continuation nearly all the time.
+    // The line is longer than the terminal is wide: wait until the editor has shown all of it
+    // (it redraws a wrapped line) before pressing Enter, so that the key is not lost.
     t.send(
         "let em = cr3bp(\"earth-moon\"); for k in 0..200 { em.family(\"vertical\", \
-         #{ l: 1, max_members: 5000 - k }); }\r",
+         #{ l: 1, max_members: 5000 - k }); }",
     );
+    t.expect("5000 - k }); }", 20.0);
+    std::thread::sleep(Duration::from_millis(300));
+    t.send("\r");
     // The progress line appears after a second, labelled with the family and member.
-    t.expect("vertical L1 family: member ", 20.0);
+    t.expect("vertical L1 family: member ", 60.0);
     std::thread::sleep(Duration::from_millis(300));
     let sent = Instant::now();
     t.send("\u{3}");
