@@ -240,8 +240,9 @@ fn normalised_psi0_condition_numbers() {
     // is: for e <= 0.9 (LEO), 0.65 (26600 km), 0.45 (GEO). Beyond, near periapsis, the figure
     // is set by the units (it scales as 1/n: the CW modes alone have 3.8e5 at GEO) and by the
     // 39:1 radius ratio of e = 0.95, not by the basis: for every e its worst over the epochs
-    // stays within 2x of the worst of relmo's best (Cartesian) basis, raw and unit-free
-    // (measured <= 1.66).
+    // stays within 2x of the worst of relmo's best (Cartesian) basis, raw and with the
+    // velocity rows over n (measured <= 1.67). The balanced unit-free figure that `modes()`
+    // reports stays below 1e6 everywhere (`default_basis_is_well_conditioned_over_e_and_f0`).
     let limits = [(6878.0, 0.9001), (26600.0, 0.6501), (42164.0, 0.4501)];
     for (a, e_max) in limits {
         let mut worst = [(0.0, 0.0, 0.0); 2];
@@ -605,36 +606,34 @@ fn circular_chief_with_j2_works_with_cw_and_roe_modes() {
 
 #[test]
 fn default_basis_is_well_conditioned_over_e_and_f0() {
-    // The bound cond(Psi(t0)) < 1e6, read unit-free (velocity rows / n, what
-    // `Modes.cond_scaled` reports; the km, km/s figure is ~60 / n even for the CW modes), for
-    // the default (ROE, Eq. 26) basis on e in [0, 0.95] x f0 on a 10 deg grid: below 1e6 up
-    // to e = 0.9 (measured 8.0e5 near periapsis), and at e = 0.95, where the 39:1 radius ratio
-    // makes every Eq. 26 basis exceed it, within 2x of the Cartesian modes (measured 1.67x).
-    // The cancellation factor (`Modes.cancellation`) stays below the warning everywhere.
+    // The bound cond(Psi(t0)) < 1e6, read unit-free (`Modes.cond_scaled`: the time
+    // unit that balances position and velocity rows; the km, km/s figure is ~60 / n even for
+    // the CW modes), for the default (ROE, Eq. 26) basis on e in [0, 0.95] x f0 on a 10 deg
+    // grid x three argp, LEO to GEO: below 1e6 everywhere (measured 3.3e5 at e = 0.95 at
+    // periapsis, the same for every a). With the velocity rows over n instead, the figure passed
+    // 1e6 near periapsis for e > 0.9 (8.0e5 at e = 0.9): the local rate there is 125 n. The
+    // cancellation factor (`Modes.cancellation`) stays below the warning everywhere.
     let mut worst = (0.0, 0.0, 0.0);
-    for &e in &e_grid() {
-        for k in 0..36 {
-            let f0 = 10.0 * k as f64;
-            let chief = el(6878.0, e, 97.4, 0.0, 30.0, f0);
-            let m = RoeModes::new(&chief, MU, 0.0).unwrap().normalized().unwrap();
-            let c = Conditioning::of(&m).unwrap();
-            assert!(!c.ill_suited(), "e {e} f0 {f0}: {c:?}");
-            if e <= 0.9 {
-                assert!(c.cond_scaled < 1e6, "e {e} f0 {f0}: {c:?}");
-                if c.cond_scaled > worst.0 {
-                    worst = (c.cond_scaled, e, f0);
+    for a in [6878.0, 26600.0, 42164.0] {
+        for &e in &e_grid() {
+            for argp in [30.0, 123.0, 270.001] {
+                for k in 0..36 {
+                    let f0 = 10.0 * k as f64;
+                    let chief = el(a, e, 97.4, 0.0, argp, f0);
+                    let m = RoeModes::new(&chief, MU, 0.0).unwrap().normalized().unwrap();
+                    let c = Conditioning::of(&m).unwrap();
+                    assert!(!c.ill_suited(), "a {a} e {e} f0 {f0}: {c:?}");
+                    assert!(c.cond_scaled < 1e6, "a {a} e {e} f0 {f0}: {c:?}");
+                    if c.cond_scaled > worst.0 {
+                        worst = (c.cond_scaled, e, f0);
+                    }
                 }
-            } else {
-                let cart = Normalized::new(CartesianModes::new(&chief, MU, 0.0).unwrap()).unwrap();
-                let cc = Conditioning::of(&cart).unwrap();
-                assert!(c.cond_scaled < 2.0 * cc.cond_scaled.max(1e6), "e {e} f0 {f0}");
             }
         }
     }
-    println!(
-        "worst unit-free cond for e <= 0.9: {:.3e} at e = {}, f0 = {}",
-        worst.0, worst.1, worst.2
-    );
+    println!("worst unit-free cond: {:.3e} at e = {}, f0 = {}", worst.0, worst.1, worst.2);
+    // The figure is not flat: near-circular chiefs are far better conditioned than e = 0.95.
+    assert!(worst.0 > 1e5 && worst.1 > 0.9, "{worst:?}");
     // The spherical modes at the chief warn (and would be reported by modes()).
     let sph = el(6878.0, 0.001, 97.4, 0.0, 0.0, 90.0);
     let s = Normalized::new(SphericalModes::new(&sph, MU, 0.0).unwrap()).unwrap();

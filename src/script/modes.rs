@@ -410,7 +410,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         "Modes",
         "cond_scaled",
         "float",
-        "cond(Psi(t0)) with the velocity rows times 1/n: unit-free.",
+        "cond(Psi(t0)) unit-free: in the time unit that balances its position and velocity rows.",
         |m: &mut Modes| { Ok(figure(m, |c| c.cond_scaled)) }
     );
     getter!(

@@ -3,7 +3,14 @@
 //!
 //! cond(Psi(t0)) in km, km/s mixes two things: the unit ratio (velocity entries are ~n times
 //! the position entries, so even the CW modes have cond ~ 60 / n, 2e5 at a = 26600 km) and the
-//! state-space distortion at the epoch. The unit-free figure scales the velocity rows by 1/n.
+//! state-space distortion at the epoch. The unit-free figure removes the units: a length unit
+//! scales every row alike (cond unchanged), a time unit scales the velocity rows, and the one
+//! taken is the time unit that balances the position and velocity rows of Psi(t0) (equal
+//! Frobenius norms; equilibrated rows are close to the best diagonal scaling, van der Sluis).
+//! 1/n is not that unit near periapsis of an eccentric orbit, where the motion's own rate is
+//! the local one (125 n at e = 0.95): scaled by 1/n the default basis exceeded 1e6 there for
+//! every e > 0.9, balanced it stays below 3.4e5 for every e <= 0.95 and epoch
+//! (`tests/roe_modes.rs`).
 //! Neither says whether modal constants cancel; the position Gramian does. With the Eq.
 //! 26-normalised modes,
 //!
@@ -34,7 +41,8 @@ pub const GRAMIAN_SAMPLES: usize = 256;
 pub struct Conditioning {
     /// 2-norm cond(Psi(t0)) in the modes' own units (km, km/s or LU, LU/TU).
     pub cond: f64,
-    /// 2-norm cond(Psi(t0)) with the velocity rows times 1/n (n = 2 pi / T): unit-free.
+    /// 2-norm cond(Psi(t0)) in the time unit that balances its position and velocity rows
+    /// (module doc): unit-free.
     pub cond_scaled: f64,
     /// The cancellation factor kappa (module doc).
     pub cancellation: f64,
@@ -45,10 +53,9 @@ impl Conditioning {
     /// columns as given, so pass the Eq. 26-normalised modes for the documented meaning).
     pub fn of<F: FundamentalSolutions + ?Sized>(modes: &F) -> Result<Self> {
         let psi0 = modes.psi(modes.epoch())?;
-        let n = std::f64::consts::TAU / modes.period();
         Ok(Conditioning {
             cond: condition_number(&psi0),
-            cond_scaled: scaled_condition_number(&psi0, n),
+            cond_scaled: balanced_condition_number(&psi0),
             cancellation: cancellation_factor(modes, GRAMIAN_SAMPLES)?,
         })
     }
@@ -73,6 +80,17 @@ pub fn scaled_condition_number(m: &Mat6, n: f64) -> f64 {
         s.row_mut(k).unscale_mut(n);
     }
     condition_number(&s)
+}
+
+/// Condition number in the time unit that balances the position rows (0..3) and the velocity
+/// rows (3..6): the velocity rows divided by |V|_F / |P|_F (module doc).
+pub fn balanced_condition_number(m: &Mat6) -> f64 {
+    let position = m.fixed_view::<3, 6>(0, 0).norm();
+    let velocity = m.fixed_view::<3, 6>(3, 0).norm();
+    if !(position > 0.0 && velocity > 0.0 && (velocity / position).is_finite()) {
+        return condition_number(m);
+    }
+    scaled_condition_number(m, velocity / position)
 }
 
 /// The position Gramian G over one period from the epoch (module doc), midpoint rule in time
