@@ -248,7 +248,7 @@ fn the_riccati_solution_is_spd_and_the_closed_loop_converges() {
     let s = Mat6::from_diagonal(&cs.map(|x| 100.0 / (x * x)));
     let r = Mat3::identity() * (1.0 / (n * n * n * n * n * period) * 1e-2);
     let w = LqrWeights { q, r, s };
-    let sol = lqr(&cw, &c0, &c1, 0.0, 2.0 * period, &w, 201).unwrap();
+    let sol = lqr(&cw, &c0, &c1, 0.0, 2.0 * period, &w, 201, None).unwrap();
     for &t in &[0.0, 0.5 * period, 1.9 * period] {
         let k = sol.gain_at(t).unwrap();
         assert!((k - k.transpose()).norm() < 1e-12 * k.norm());
@@ -271,7 +271,42 @@ fn the_riccati_solution_is_spd_and_the_closed_loop_converges() {
     assert!(dcf < 1e-2 * dc0, "closed loop did not converge: {dc0} -> {dcf}");
     // Bad weights are refused.
     let bad = LqrWeights { r: Mat3::zeros(), ..w };
-    assert!(lqr(&cw, &c0, &c1, 0.0, period, &bad, 10).is_err());
+    assert!(lqr(&cw, &c0, &c1, 0.0, period, &bad, 10, None).is_err());
+}
+
+#[test]
+fn sampled_data_lqr_tends_to_the_continuous_one() {
+    // The held problem (exact for controls constant over each hold) costs at least the
+    // continuous optimum and converges to it at second order in the hold: the gap falls by
+    // ~4 per halving. Its own simulated cost equals its prediction to round-off.
+    let (cw, c0, c1) = example();
+    let period = cw.period();
+    let n = cw.n;
+    let cs = Vec6::new(1.0, n, n, n, n, n);
+    let w = LqrWeights {
+        q: Mat6::from_diagonal(&cs.map(|x| 1.0 / (x * x * period))),
+        s: Mat6::from_diagonal(&cs.map(|x| 100.0 / (x * x))),
+        r: Mat3::identity() * (1.0 / (n * n * n * n * n * period) * 1e-2),
+    };
+    let tf = 2.0 * period;
+    let cont = lqr(&cw, &c0, &c1, 0.0, tf, &w, 21, None).unwrap();
+    assert!(cont.hold.is_none());
+    let mut gaps = vec![];
+    for k in [100.0, 200.0, 400.0, 800.0] {
+        let sol = lqr(&cw, &c0, &c1, 0.0, tf, &w, 21, Some(period / k)).unwrap();
+        let h = sol.hold.unwrap();
+        assert!(h <= period / k && h > 0.99 * period / k, "{h}");
+        assert_rel(sol.total_cost(), sol.predicted_cost, 1e-12);
+        gaps.push((sol.predicted_cost - cont.predicted_cost) / cont.predicted_cost);
+        let ddc = (sol.dc[10] - cont.dc[10]).norm() / cont.dc[10].norm();
+        println!("hold T/{k}: cost gap {:.3e}, dc(T) differs by {ddc:.2e}", gaps.last().unwrap());
+    }
+    for pair in gaps.windows(2) {
+        assert!(pair[0] > 0.0 && pair[1] > 0.0, "{gaps:?}");
+        let ratio = pair[1] / pair[0];
+        assert!((0.2..0.3).contains(&ratio), "{gaps:?}");
+    }
+    assert!(gaps[3] < 1e-4, "{gaps:?}");
 }
 
 #[test]

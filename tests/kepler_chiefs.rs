@@ -251,9 +251,72 @@ fn lqr_weights_over_24_orders_of_magnitude_solve() {
             }
         }
     }
-    // A failure names the Riccati solve and the weights.
-    let e = error(&format!(
-        "{setup} m.lqr(c0, cr, #{{ from: 0, to: 2.0 * T, q: 1e6, r: 1e-6, s: 0 }})"
+}
+
+#[test]
+fn lqr_weights_within_1e12_of_each_other_all_solve() {
+    // r from 1e-6 to 1e6, q / r and s / r each 0 or 1e-12 .. 1e12 (72 combinations). With u in
+    // km/s^2 most have a closed loop far too fast for a Riccati sweep (q = r = 1 is
+    // sqrt(|M| |Q|) (tf - t0) = 2.4e9): those are solved as the sampled-data LQR and say so.
+    // Each must: return; simulate to its predicted cost (1e-6); cost no more than doing
+    // nothing (J0 = 1/2 dc0' (S + Q (tf - t0)) dc0, the cost of u = 0); and with s / r = 1e12
+    // (and q no heavier than r) end within 1e-6 of the reference.
+    let setup =
+        "let k = kepler(#{ a: 8600, e: 0.2, i: deg(25), argp: deg(270.001), f: deg(90) }); \
+        let m = k.modes(\"spherical\"); let T = k.period; \
+        let c0 = m.constants(vec([0.1, 0.2, 0.05, 1e-5, -2e-5, 1e-5])); let cr = c0 * 0.0;";
+    let code = format!(
+        "{setup} let out = []; \
+         for r in [1e-6, 1.0, 1e6] {{ for qr in [0.0, 1e-12, 1e-6, 1.0, 1e6, 1e12] {{ \
+           for sr in [0.0, 1e-12, 1.0, 1e12] {{ if qr == 0.0 && sr == 0.0 {{ continue; }} \
+             let l = m.lqr(c0, cr, #{{ from: 0, to: 2.0 * T, q: qr * r, r: r, s: sr * r, samples: 21 }}); \
+             let d0 = (c0 - cr).norm(); \
+             out.push(#{{ r: r, qr: qr, sr: sr, method: l.method, note: l.note, \
+               rel: (l.total_cost - l.predicted_cost) / l.predicted_cost, \
+               ratio: l.predicted_cost / (0.5 * (sr * r + qr * r * 2.0 * T) * d0 * d0), \
+               end: l.dc[l.dc.len() - 1].norm() / d0 }}); }} }} }} out"
+    );
+    let out = value(&code).into_array().unwrap();
+    assert_eq!(out.len(), 3 * 23);
+    let mut sampled = 0;
+    for case in out {
+        let c = case.cast::<rhai::Map>();
+        let f = |k: &str| c[k].as_float().unwrap();
+        let method = c["method"].clone().into_string().unwrap();
+        let what = format!("r {} q/r {} s/r {}: {method}", f("r"), f("qr"), f("sr"));
+        assert!(f("rel").abs() < 1e-6, "{what}: simulated vs predicted {:e}", f("rel"));
+        assert!(f("ratio") > 0.0 && f("ratio") <= 1.0 + 1e-9, "{what}: J / J0 = {}", f("ratio"));
+        if f("sr") == 1e12 && f("qr") <= 1.0 {
+            assert!(f("end") < 1e-6, "{what}: |dc(tf)| / |dc0| = {:e}", f("end"));
+        }
+        if method == "sampled-data" {
+            sampled += 1;
+            let note = c["note"].clone().into_string().unwrap();
+            assert!(note.contains("Riccati") && note.contains("diagonals q"), "{what}: {note}");
+        } else {
+            assert_eq!(method, "continuous", "{what}");
+        }
+    }
+    assert!(sampled > 20, "{sampled}");
+    // The issue's q = r = s = 1: the sampled-data LQR, said on stderr and in the result.
+    let m = value(&format!(
+        "{setup} let l = m.lqr(c0, cr, #{{ from: 0, to: 2.0 * T, q: 1, r: 1, s: 1 }}); \
+         [l.method, l.hold / T, l.note]"
+    ))
+    .into_array()
+    .unwrap();
+    assert_eq!(m[0].clone().into_string().unwrap(), "sampled-data");
+    assert!((m[1].as_float().unwrap() - 1e-3).abs() < 1e-4, "{}", m[1]);
+    assert!(m[2].clone().into_string().unwrap().contains("give `hold`"));
+    // Its suggested option: an explicit hold is taken (rounded to whole holds per sample).
+    let h = float(&format!(
+        "{setup} m.lqr(c0, cr, #{{ from: 0, to: 2.0 * T, q: 1, r: 1, s: 1, hold: 10.0, samples: 11 }}).hold"
     ));
-    assert!(e.contains("Riccati solve") && e.contains("q 1.000e6"), "{e}");
+    assert!(h <= 10.0 && h > 9.9, "{h}");
+    for bad in ["0.0", "-1.0", "1e-9"] {
+        let e = error(&format!(
+            "{setup} m.lqr(c0, cr, #{{ from: 0, to: 2.0 * T, q: 1, r: 1, hold: {bad} }})"
+        ));
+        assert!(e.contains("hold"), "{bad}: {e}");
+    }
 }

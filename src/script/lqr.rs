@@ -40,10 +40,14 @@ impl LqrResult {
 impl fmt::Display for LqrResult {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = &self.sol;
+        if let Some(h) = s.hold {
+            write!(f, "LqrResult (sampled-data, hold {h:.6e}): ")?;
+        }
         write!(
             f,
-            "LqrResult: cost {:.6e} = {:.6e} terminal + {:.6e} state + {:.6e} control \
+            "{}cost {:.6e} = {:.6e} terminal + {:.6e} state + {:.6e} control \
              (Riccati prediction {:.6e}); |dc| {:.3e} -> {:.3e}; int |u| dt = {:.6e}",
+            if s.hold.is_some() { "" } else { "LqrResult: " },
             s.total_cost(),
             s.terminal_cost,
             s.state_cost,
@@ -107,10 +111,14 @@ B&S Eq. 52-55: LQR in c-space tracking the natural reference c_ref from c0 over 
 Options: `from`, `to` (required), `q`, `s` (number = multiple of I, 6 numbers = diagonal, or a \
 6x6 Mat; default q 0, s 0),
 `r` (number, 3 numbers or 3x3 Mat; required), `samples` (default 401).
+`hold` (a time): solve the sampled-data LQR, the control held constant over intervals of that \
+length (exact; its cost is at least the continuous optimum and tends to it as hold -> 0).
 Units (J = 1/2 dc(tf)' S dc(tf) + 1/2 int dc' Q dc + u' R u dt is a number; dc in km, u in \
 km/s^2, t in s; LU, TU in the CR3BP): s in 1/km^2, q in 1/(km^2 s), r in s^3/km^2. Only their \
-ratios matter; a large s / r (cheap control, hard terminal constraint) is solved by the \
-inverse Riccati sweep.";
+ratios matter, and any positive weights within 1e-12..1e12 of each other solve: a large s / r \
+(hard terminal constraint) by the inverse Riccati sweep; a closed loop too fast for any sweep \
+(sqrt(|B_c R^-1 B_c'| |Q|) (to - from) > 1e5, e.g. q = r = 1 in these units) as the \
+sampled-data LQR with a hold of ~1/1000 orbit, said on stderr and in `note` and `hold`.";
 
 /// Register `lqr` and the `LqrResult` type.
 pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
@@ -127,7 +135,7 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
         ],
         LQR_DOC,
         |m: &mut Modes, c0: Dynamic, c1: Dynamic, map: Map| {
-            let o = Options::new(&map, &["from", "to", "q", "r", "s", "samples"])?;
+            let o = Options::new(&map, &["from", "to", "q", "r", "s", "samples", "hold"])?;
             let q = o.get("q").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "q"))?;
             let s = o.get("s").map_or(Ok(Mat6::zeros()), |v| mat6_weight(v, "s"))?;
             let r = mat3_weight(o.require("r", "(control weight)")?, "r")?;
@@ -135,8 +143,13 @@ pub fn register(engine: &mut Engine, _session: &Rc<Session>) {
             let (c0, c1) = (six(&c0, "c0")?, six(&c1, "c_ref")?);
             let from = m.time(o.require("from", "")?, "option `from`")?;
             let to = m.time(o.require("to", "")?, "option `to`")?;
+            let hold = o.get("hold").map(|v| m.time(v, "option `hold`")).transpose()?;
             let weights = LqrWeights { q, r, s };
-            let sol = lqr(m.inner.as_ref(), &c0, &c1, from, to, &weights, samples).script()?;
+            let sol =
+                lqr(m.inner.as_ref(), &c0, &c1, from, to, &weights, samples, hold).script()?;
+            if let Some(note) = &sol.note {
+                eprintln!("warning: lqr: {note}");
+            }
             Ok(LqrResult { sol: Rc::new(sol), modes: m.clone(), c_ref: c1 })
         }
     );
@@ -169,11 +182,29 @@ fn register_result(engine: &mut Engine) {
     });
     lqr_getter!("delta_v", "float", "int |u| dt.", |l| Ok(l.sol.delta_v));
     lqr_getter!("k0", "Mat", "The Riccati solution K(t0).", |l| Ok(Matrix::from(&l.sol.k0)));
+    lqr_getter!(
+        "method",
+        "string",
+        "\"continuous\" (Eq. 54-55) or \"sampled-data\" (control held over `hold`).",
+        |l| Ok(if l.sol.hold.is_some() { "sampled-data" } else { "continuous" }.to_string())
+    );
+    lqr_getter!(
+        "hold",
+        "float",
+        "The hold interval of a sampled-data solution (the modes' time unit); 0 if continuous.",
+        |l| Ok(l.sol.hold.unwrap_or(0.0))
+    );
+    lqr_getter!(
+        "note",
+        "string",
+        "Why the sampled-data LQR was solved unasked (empty otherwise).",
+        |l| Ok(l.sol.note.clone().unwrap_or_default())
+    );
     reg!(
         engine,
         "gain",
         ["lqr: LqrResult", "t: float", "Mat"],
-        "K(t) of the backward Riccati solution (Eq. 55).",
+        "K(t) of the backward Riccati solution (Eq. 55); of a sampled-data solution, the cost-to-go P_k of the hold that contains t.",
         |l: &mut LqrResult, t: Dynamic| Ok(Matrix::from(
             &l.sol.gain_at(l.modes.time(&t, "t")?).script()?
         ))

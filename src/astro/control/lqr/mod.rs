@@ -27,12 +27,25 @@
 //! The optimal cost from (t0, dc0) is 1/2 dc0^T K(t0) dc0; the closed-loop simulation
 //! accumulates the three cost terms separately, and their sum matches that prediction to the
 //! integration tolerance (`tests/control.rs`).
+//!
+//! # Fast closed loops: the sampled-data LQR
+//! A large Q with a cheap control stays stiff in both forms: the closed-loop rate
+//! sqrt(|M| |Q|) times tf - t0 above [`STIFF_RATE`] (with u in km/s^2, q = r = 1 is already
+//! 2e7 for a LEO chief). Those weights, an explicit `hold`, and any weights whose continuous
+//! sweeps fail are solved as the sampled-data LQR of [`sampled`]: exact for controls held
+//! over intervals of h (default ~1000 per orbit), costing at least the continuous optimum
+//! and tending to it as h -> 0. The solution says so ([`LqrSolution::hold`], `note`).
+
+mod sampled;
+
+pub use sampled::{default_holds, MAX_ASKED_HOLDS, MAX_HOLDS};
 
 use super::control_matrix;
 use crate::astro::integrate::{solve, Options, Solution};
 use crate::astro::modes::FundamentalSolutions;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 use nalgebra::SVector;
+use sampled::lqr_sampled;
 use std::cell::RefCell;
 
 /// Riccati state: K column-major.
@@ -70,8 +83,12 @@ pub struct LqrSolution {
     pub control_cost: f64,
     /// 1/2 dc0^T K(t0) dc0: the optimal cost predicted by the Riccati solution.
     pub predicted_cost: f64,
-    /// int ||u|| dt: the velocity budget of the continuous control.
+    /// int ||u|| dt: the velocity budget of the control.
     pub delta_v: f64,
+    /// The hold interval of a sampled-data solution (module doc); None for the continuous LQR.
+    pub hold: Option<f64>,
+    /// Why the sampled-data LQR was solved when no hold was asked for.
+    pub note: Option<String>,
     riccati: Riccati,
     /// The factor K of the unit-scaled weights is multiplied by (|R|).
     gain_scale: f64,
@@ -84,6 +101,12 @@ pub struct LqrSolution {
 enum Riccati {
     Gain(Solution<Vec36>),
     Inverse(Solution<Vec36>),
+    /// The cost-to-go P_k on the hold boundaries t0 + k h (sampled-data LQR).
+    Sampled {
+        t0: f64,
+        h: f64,
+        cost_to_go: Vec<Mat6>,
+    },
 }
 
 impl LqrSolution {
@@ -92,9 +115,20 @@ impl LqrSolution {
         self.terminal_cost + self.state_cost + self.control_cost
     }
 
-    /// K(t) of the backward Riccati solution (symmetrised), for the caller's weights.
+    /// K(t) of the backward Riccati solution (symmetrised), for the caller's weights; for a
+    /// sampled-data solution the cost-to-go P_k of the hold interval that contains t.
     pub fn gain_at(&self, t: f64) -> Result<Mat6> {
         let k = match &self.riccati {
+            Riccati::Sampled { t0, h, cost_to_go } => {
+                if !(t.is_finite() && t >= *t0 && t <= self.tf) {
+                    return Err(Error::invalid(
+                        "t",
+                        format!("{t} is outside the LQR interval [{t0}, {}]", self.tf),
+                    ));
+                }
+                let k = (((t - t0) / h).floor() as usize).min(cost_to_go.len() - 1);
+                cost_to_go[k]
+            }
             Riccati::Gain(s) => Mat6::from_column_slice(s.state_at(t)?.as_slice()),
             Riccati::Inverse(s) => crate::astro::linalg::inverse(
                 &Mat6::from_column_slice(s.state_at(self.tf - t)?.as_slice()),
@@ -110,6 +144,11 @@ impl LqrSolution {
 /// that fails. B&S's tracking example (`lqr_tracking.rhai`) has ~4e6; the gain sweep fails
 /// from ~1e11 (the issue's `r: 1, s: 1e-3` and up).
 pub const INVERSE_SWEEP_STIFFNESS: f64 = 1e8;
+
+/// Closed-loop rate sqrt(|M| |Q|) times tf - t0 above which the sampled-data LQR is solved
+/// instead of the continuous one (module doc): the explicit sweeps would take more than
+/// ~3e4 steps of the closed loop's time scale (B&S's tracking example has ~3).
+pub const STIFF_RATE: f64 = 1e5;
 
 /// The weights as a short text for error messages.
 fn describe(w: &LqrWeights) -> String {
@@ -155,6 +194,11 @@ fn check_weights(w: &LqrWeights) -> Result<Mat3> {
 /// B&S Eq. 52-55: the LQR from c0 to the natural reference c_ref over [t0, tf], the closed loop
 /// sampled on `samples` equally spaced times (at least 2). Weights: units and scaling in the
 /// module doc; a failed solve names the Riccati equation and the weights.
+///
+/// `hold` (seconds / TU) asks for the sampled-data LQR with that hold (rounded down to a whole
+/// number of holds per sample interval); without it the continuous LQR is solved where its
+/// sweeps can, the sampled-data one otherwise (module doc).
+#[allow(clippy::too_many_arguments)]
 pub fn lqr<F: FundamentalSolutions + ?Sized>(
     modes: &F,
     c0: &Vec6,
@@ -163,6 +207,7 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
     tf: f64,
     weights: &LqrWeights,
     samples: usize,
+    hold: Option<f64>,
 ) -> Result<LqrSolution> {
     if !(t0.is_finite() && tf.is_finite() && tf > t0) {
         return Err(Error::invalid("LQR interval", format!("need t0 < tf, got {t0}, {tf}")));
@@ -170,13 +215,65 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
     if samples < 2 {
         return Err(Error::invalid("samples", "need at least 2"));
     }
-    check_weights(weights)?;
-    // |M| |S| (tf - t0), with |M| sampled at a few times.
+    // |M| |S| (tf - t0) and the closed loop's rate, with M sampled at a few times. The rate of
+    // the directions B_c controls directly is sqrt(lambda_max(M Q)) (the scalar sqrt(m q));
+    // M Q has the nonzero eigenvalues of the symmetric L^T B_c^T Q B_c L, R^-1 = L L^T.
     let r_inv = check_weights(weights)?;
-    let mut m_norm: f64 = 0.0;
+    let l_inv = r_inv.cholesky().map(|c| c.l()).unwrap_or_else(|| r_inv.map(f64::sqrt));
+    let (mut m_norm, mut rate2): (f64, f64) = (0.0, 0.0);
     for k in 0..=8 {
         let b = control_matrix(modes, t0 + (tf - t0) * k as f64 / 8.0)?;
         m_norm = m_norm.max((b * r_inv * b.transpose()).norm());
+        let bl = b * l_inv;
+        rate2 = rate2.max((bl.transpose() * weights.q * bl).symmetric_eigenvalues().max());
+    }
+    let span = tf - t0;
+    let rate = rate2.max(0.0).sqrt();
+    let sampled = |holds: usize, note: Option<String>| {
+        lqr_sampled(modes, c0, c_ref, t0, tf, weights, samples, holds)
+            .map(|sol| LqrSolution { note, ..sol })
+            .map_err(|e| {
+                e.context(format!(
+                    "the sampled-data Riccati recursion failed for the weights {}",
+                    describe(weights)
+                ))
+            })
+    };
+    let default_holds = || default_holds(span, modes.period(), samples);
+    if let Some(hold) = hold {
+        if !(hold.is_finite() && hold > 0.0) {
+            return Err(Error::invalid("hold", format!("must be a positive time, got {hold}")));
+        }
+        let per = samples - 1;
+        let wanted = (span / hold).ceil();
+        if wanted > sampled::MAX_ASKED_HOLDS as f64 {
+            return Err(Error::invalid(
+                "hold",
+                format!(
+                    "{hold:e} gives {wanted:.1e} intervals over {span:e} (at most {})",
+                    sampled::MAX_ASKED_HOLDS
+                ),
+            ));
+        }
+        let holds = (wanted as usize).max(1).div_ceil(per) * per;
+        return sampled(holds, None);
+    }
+    if rate * span > STIFF_RATE {
+        let holds = default_holds();
+        return sampled(
+            holds,
+            Some(format!(
+                "for the weights {} the continuous closed loop is too fast for a Riccati sweep \
+                 (B&S Eq. 55; rate sqrt(|M| |Q|) = {rate:.2e} /time unit over {span:.3e}: \
+                 {:.1e} > {STIFF_RATE:.0e}); solved as the sampled-data LQR with a hold of \
+                 {:.4e} (rate x hold = {:.1e}), whose cost is at least the continuous optimum; \
+                 give `hold` to choose it",
+                describe(weights),
+                rate * span,
+                span / holds as f64,
+                rate * span / holds as f64
+            )),
+        );
     }
     let s_eig = weights.s.symmetric_eigen().eigenvalues;
     let s_definite = s_eig.min() > 1e-12 * s_eig.max();
@@ -200,16 +297,24 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
             Err(e) => Err(e),
         }
     };
-    let (mut sol, scale) = run.map_err(|e| {
-        let rate = (m_norm * weights.q.norm()).sqrt();
-        e.context(format!(
-            "the Riccati solve (B&S Eq. 55) failed for the weights {} (|M| |S| (tf - t0) = \
-             {stiffness:.1e}; closed-loop rate sqrt(|M| |Q|) = {rate:.1e} /time unit over \
-             tf - t0 = {:.3e})",
-            describe(weights),
-            tf - t0
-        ))
-    })?;
+    let (mut sol, scale) = match run {
+        Ok(ok) => ok,
+        Err(e @ Error::Stopped(_)) => return Err(e),
+        Err(e) => {
+            let holds = default_holds();
+            return sampled(
+                holds,
+                Some(format!(
+                    "the Riccati solve (B&S Eq. 55) failed for the weights {} (|M| |S| (tf - t0) \
+                     = {stiffness:.1e}; closed-loop rate sqrt(|M| |Q|) = {rate:.1e} /time unit \
+                     over tf - t0 = {span:.3e}: {e}); solved as the sampled-data LQR with a \
+                     hold of {:.4e}, whose cost is at least the continuous optimum",
+                    describe(weights),
+                    span / holds as f64
+                )),
+            );
+        }
+    };
     // Back to the caller's weights: every cost scales with them.
     sol.k0 *= scale;
     sol.terminal_cost *= scale;
@@ -330,6 +435,8 @@ fn lqr_gain<F: FundamentalSolutions + ?Sized>(
         control_cost: yf[7],
         predicted_cost: 0.5 * dc0.dot(&(k0 * dc0)),
         delta_v: yf[8],
+        hold: None,
+        note: None,
         riccati: Riccati::Gain(riccati),
         gain_scale: 1.0,
         tf,
@@ -459,6 +566,8 @@ fn lqr_inverse<F: FundamentalSolutions + ?Sized>(
         control_cost: yf[7],
         predicted_cost: 0.5 * dc0.dot(&w0),
         delta_v: yf[8],
+        hold: None,
+        note: None,
         riccati: Riccati::Inverse(riccati),
         gain_scale: 1.0,
         tf,
