@@ -116,6 +116,22 @@ impl Terminal {
         }
     }
 
+    /// Like [`Terminal::expect`], but false instead of a failure when `pattern` does not
+    /// appear within `seconds`.
+    fn wait_for(&mut self, pattern: &str, seconds: f64) -> bool {
+        let end = Instant::now() + Duration::from_secs_f64(seconds);
+        while Instant::now() < end {
+            let text = self.text();
+            let from = self.mark.min(text.len());
+            if let Some(at) = text[from..].find(pattern) {
+                self.mark = from + at + pattern.len();
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        false
+    }
+
     /// Wait for a fresh prompt `p` after the mark (the output has moved to a new line and
     /// ends with the prompt, and stays so for a moment: the editor is waiting for keys, and
     /// only then may keys be sent, since it drops what was typed ahead when it takes the
@@ -253,9 +269,19 @@ fn ctrl_c_stops_a_long_family_build_and_returns_to_the_prompt() {
     );
     t.expect("5000 - k }); }", 20.0);
     std::thread::sleep(Duration::from_millis(300));
-    t.send("\r");
-    // The progress line appears after a second, labelled with the family and member.
-    t.expect("vertical L1 family: member ", 60.0);
+    // The progress line appears after a second, labelled with the family and member. The
+    // editor has been seen to drop this Enter (twice in ~50 runs, on a loaded machine: no
+    // output at all followed); an Enter it did take only queues an empty line, so press it
+    // again until the work shows.
+    let mut shown = false;
+    for _ in 0..4 {
+        t.send("\r");
+        if t.wait_for("vertical L1 family: member ", 15.0) {
+            shown = true;
+            break;
+        }
+    }
+    assert!(shown, "no progress line after four Enters; output:\n{}", t.text());
     std::thread::sleep(Duration::from_millis(300));
     let sent = Instant::now();
     t.send("\u{3}");
