@@ -11,6 +11,7 @@
 use crate::astro::constants::{cr3bp_system, Cr3bpSystem, CR3BP_SYSTEMS, DAY};
 use crate::astro::dynamics::Dynamics;
 use crate::astro::error::require_finite;
+use crate::astro::integrate::second_order_jacobian_times;
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
 /// The CR3BP equations of motion in the rotating frame for mass ratio `mu` = m2 / (m1 + m2).
@@ -226,6 +227,14 @@ impl Dynamics for Cr3bp {
         a[(4, 3)] = -2.0;
         a
     }
+
+    /// A Phi without the products by A's zero blocks, bit for bit (`tests`): the 42-state
+    /// right-hand side is ~2x cheaper.
+    fn jacobian_times(&self, _t: f64, x: &Vec6, phi: &Mat6) -> Mat6 {
+        let h = self.pseudo_potential_hessian(&Vec3::new(x[0], x[1], x[2]));
+        let coriolis = Mat3::new(0.0, 2.0, 0.0, -2.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        second_order_jacobian_times(&h, Some(&coriolis), phi)
+    }
 }
 
 /// A CR3BP with its units: the dynamics plus the length unit (km) and time unit (s) that
@@ -373,5 +382,32 @@ impl Dynamics for Cr3bpModel {
     /// Same as [`Cr3bp`]'s variational matrix.
     fn jacobian(&self, t: f64, x: &Vec6) -> Mat6 {
         self.dynamics.jacobian(t, x)
+    }
+    fn jacobian_times(&self, t: f64, x: &Vec6, phi: &Mat6) -> Mat6 {
+        self.dynamics.jacobian_times(t, x, phi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_structured_variational_product_has_the_bits_of_the_full_one() {
+        let model = Cr3bp::new(0.01215058560962404).unwrap();
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 3.0
+        };
+        for _ in 0..200 {
+            let x = Vec6::from_fn(|_, _| next());
+            let phi = Mat6::from_fn(|_, _| next() * 10f64.powf(next()));
+            let full = model.jacobian(0.0, &x) * phi;
+            let fast = model.jacobian_times(0.0, &x, &phi);
+            for (a, b) in full.iter().zip(fast.iter()) {
+                assert_eq!(a.to_bits(), b.to_bits(), "{full} vs {fast}");
+            }
+        }
     }
 }

@@ -86,4 +86,10 @@ impl Dynamics for Gravity {
             Gravity::J2(g) => g.jacobian(t, x),
         }
     }
+    fn jacobian_times(&self, t: f64, x: &Vec6, phi: &Mat6) -> Mat6 {
+        match self {
+            Gravity::TwoBody(g) => g.jacobian_times(t, x, phi),
+            Gravity::J2(g) => g.jacobian_times(t, x, phi),
+        }
+    }
 }

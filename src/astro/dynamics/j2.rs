@@ -1,7 +1,9 @@
 //! Two-body gravity plus the J2 zonal harmonic (B&S Eq. 64-66).
 
 use crate::astro::constants::{Body, EARTH};
-use crate::astro::dynamics::twobody::{self, gravity_derivative, gravity_jacobian};
+use crate::astro::dynamics::twobody::{
+    self, gravity_derivative, gravity_jacobian, gravity_jacobian_times,
+};
 use crate::astro::dynamics::{Dynamics, GravityModel};
 use crate::astro::{Error, Mat3, Mat6, Result, Vec3, Vec6};
 
@@ -115,5 +117,38 @@ impl Dynamics for J2Gravity {
     /// [[0, I], [G(r), 0]] with G the full gradient (B&S Eq. 65 + two-body).
     fn jacobian(&self, _t: f64, x: &Vec6) -> Mat6 {
         gravity_jacobian(self, x)
+    }
+    fn jacobian_times(&self, _t: f64, x: &Vec6, phi: &Mat6) -> Mat6 {
+        gravity_jacobian_times(self, x, phi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::astro::dynamics::twobody::TwoBody;
+
+    #[test]
+    fn the_structured_variational_products_have_the_bits_of_the_full_ones() {
+        let j2 = J2Gravity::new(398600.4418, 6378.137, 1.08262668e-3, Vec3::new(0.1, -0.2, 1.0))
+            .unwrap();
+        let tb = TwoBody::new(398600.4418);
+        let mut seed = 99u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let x = Vec6::from_fn(|i, _| if i < 3 { 2e4 * next() } else { 10.0 * next() });
+            let phi = Mat6::from_fn(|_, _| next() * 10f64.powf(6.0 * next()));
+            for (full, fast) in [
+                (j2.jacobian(0.0, &x) * phi, j2.jacobian_times(0.0, &x, &phi)),
+                (tb.jacobian(0.0, &x) * phi, tb.jacobian_times(0.0, &x, &phi)),
+            ] {
+                for (a, b) in full.iter().zip(fast.iter()) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "{full} vs {fast}");
+                }
+            }
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! Two-body (Keplerian) gravity: acceleration, gravity gradient, jerk and the 6-state model.
 
 use crate::astro::dynamics::{Dynamics, GravityModel};
+use crate::astro::integrate::second_order_jacobian_times;
 use crate::astro::{Mat3, Mat6, Vec3, Vec6};
 
 /// Point-mass gravity r'' = -mu r / r^3.
@@ -51,6 +52,16 @@ pub(crate) fn gravity_jacobian<G: GravityModel + ?Sized>(model: &G, x: &Vec6) ->
     jac
 }
 
+/// [`gravity_jacobian`] times Phi without the products by its zero blocks (same bits).
+pub(crate) fn gravity_jacobian_times<G: GravityModel + ?Sized>(
+    model: &G,
+    x: &Vec6,
+    phi: &Mat6,
+) -> Mat6 {
+    let g = model.gradient(&Vec3::new(x[0], x[1], x[2]));
+    second_order_jacobian_times(&g, None, phi)
+}
+
 impl GravityModel for TwoBody {
     fn mu(&self) -> f64 {
         self.mu
@@ -71,5 +82,8 @@ impl Dynamics for TwoBody {
     /// [[0, I], [-mu / r^3 (I - 3 r_hat r_hat^T), 0]].
     fn jacobian(&self, _t: f64, x: &Vec6) -> Mat6 {
         gravity_jacobian(self, x)
+    }
+    fn jacobian_times(&self, _t: f64, x: &Vec6, phi: &Mat6) -> Mat6 {
+        gravity_jacobian_times(self, x, phi)
     }
 }

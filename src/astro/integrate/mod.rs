@@ -45,7 +45,7 @@ mod state;
 mod stm;
 mod tableau;
 
-pub use dynamics::Dynamics;
+pub use dynamics::{second_order_jacobian_times, Dynamics};
 pub use events::{Direction, Event, EventHit};
 pub use options::Options;
 pub use solution::{Solution, Stats};

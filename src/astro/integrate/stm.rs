@@ -43,7 +43,7 @@ fn stm_rhs<D: Dynamics>(model: &D, t: f64, y: &StmState, dy: &mut StmState) {
     let x = unpack_state(y);
     let phi = unpack_stm(y);
     let dx = model.derivative(t, &x);
-    let dphi = model.jacobian(t, &x) * phi;
+    let dphi = model.jacobian_times(t, &x, &phi);
     let out = dy.as_mut_slice();
     out[..6].copy_from_slice(dx.as_slice());
     out[6..].copy_from_slice(dphi.as_slice());
