@@ -402,7 +402,15 @@ mod tests {
         };
         for _ in 0..200 {
             let x = Vec6::from_fn(|_, _| next());
-            let phi = Mat6::from_fn(|_, _| next() * 10f64.powf(next()));
+            let mut phi = Mat6::from_fn(|_, _| next() * 10f64.powf(next()));
+            // Exact zeros of both signs, as planar orbits' decoupled blocks have them.
+            for (k, v) in phi.iter_mut().enumerate() {
+                match (k * 7 + (next() * 10.0) as usize) % 5 {
+                    0 => *v = 0.0,
+                    1 => *v = -0.0,
+                    _ => {}
+                }
+            }
             let full = model.jacobian(0.0, &x) * phi;
             let fast = model.jacobian_times(0.0, &x, &phi);
             for (a, b) in full.iter().zip(fast.iter()) {

@@ -140,7 +140,15 @@ mod tests {
         };
         for _ in 0..200 {
             let x = Vec6::from_fn(|i, _| if i < 3 { 2e4 * next() } else { 10.0 * next() });
-            let phi = Mat6::from_fn(|_, _| next() * 10f64.powf(6.0 * next()));
+            let mut phi = Mat6::from_fn(|_, _| next() * 10f64.powf(6.0 * next()));
+            // Exact zeros of both signs, as planar orbits' decoupled blocks have them.
+            for (k, v) in phi.iter_mut().enumerate() {
+                match (k * 7 + (next() * 10.0) as usize) % 5 {
+                    0 => *v = 0.0,
+                    1 => *v = -0.0,
+                    _ => {}
+                }
+            }
             for (full, fast) in [
                 (j2.jacobian(0.0, &x) * phi, j2.jacobian_times(0.0, &x, &phi)),
                 (tb.jacobian(0.0, &x) * phi, tb.jacobian_times(0.0, &x, &phi)),

@@ -37,14 +37,35 @@ pub fn second_order_jacobian_times(h: &Mat3, c: Option<&Mat3>, phi: &Mat6) -> Ma
     for j in 0..6 {
         let col = phi.column(j);
         for i in 0..3 {
-            out[(i, j)] = col[i + 3];
+            // Row i of [0, I]: Phi's entry itself, unless that is a zero, whose sign then
+            // comes from the sum of the full product's zero terms.
+            let v = col[i + 3];
+            out[(i, j)] = if v != 0.0 {
+                v
+            } else {
+                (0..6)
+                    .fold(None, |acc: Option<f64>, k| {
+                        let term = if k == i + 3 { col[k] } else { 0.0 * col[k] };
+                        Some(acc.map_or(term, |a| a + term))
+                    })
+                    .unwrap_or(v)
+            };
             let mut s = h[(i, 0)] * col[0];
             s += h[(i, 1)] * col[1];
             s += h[(i, 2)] * col[2];
-            if let Some(c) = c {
-                s += c[(i, 0)] * col[3];
-                s += c[(i, 1)] * col[4];
-                s += c[(i, 2)] * col[5];
+            match c {
+                Some(c) => {
+                    s += c[(i, 0)] * col[3];
+                    s += c[(i, 1)] * col[4];
+                    s += c[(i, 2)] * col[5];
+                }
+                // The full product adds 0 * Phi here: only a zero sum can change (its sign).
+                None if s == 0.0 => {
+                    s += 0.0 * col[3];
+                    s += 0.0 * col[4];
+                    s += 0.0 * col[5];
+                }
+                None => {}
             }
             out[(i + 3, j)] = s;
         }
