@@ -2,19 +2,18 @@
 //! STM, two-body (B&S Table 1 chief) and CR3BP (the stable L2 halo). Run with
 //! `cargo bench --bench core`.
 //!
-//! The integrator against its right-hand side (issue 17), measured 2026-12-15 on the shared
-//! 2-core machine under a load average of 10 (figures about 2x a quiet machine's): one period
-//! of the L2 halo with STM at 1e-12 takes 108 accepted + 6 rejected steps and 1688 RHS
-//! evaluations, 14.8 per step (DOP853: 11 new stages and the FSAL derivative per step, the 3
-//! dense-output stages per accepted step, 11 per rejected one). One RHS evaluation (CR3BP with
-//! STM: the 6x6 product A Phi dominates) costs 0.28 us, so steps x 12 RHS = 114 x 12 x 0.28
-//! us = 0.38 ms. The integration with dense output costs 0.72-0.74 ms (1.9x); with the
-//! end states only (`propagate_stm_ends`, what the corrector's Newton iterations use) 0.51 ms
-//! (1.33x, within the 1.5x asked). Where the dense run's rest goes: the 3 dense stages (0.09
-//! ms), the dense coefficients (4 rows of 12 terms over 42 components a step, stored), and
-//! the stage combinations and error norm over 42 components (both runs). A structured A Phi
-//! (the identity and 2 Omega blocks) would halve the RHS but can flip the sign of exact
-//! zeros (planar orbits' decoupled STM blocks) in printed matrices: not done.
+//! The integrator against its right-hand side (issue 17), measured 2026-12-15 17:10 UTC on
+//! the 2-core machine, quiet (load average 1.7): one period of the L2 halo with STM at 1e-12
+//! takes 108 accepted + 6 rejected steps and 1688 RHS evaluations, 14.8 per step (DOP853:
+//! 11 new stages and the FSAL derivative per step, the 3 dense-output stages per accepted
+//! step, 11 per rejected one). One RHS evaluation (CR3BP with STM) costs 0.121 us (0.073 us
+//! two-body), so steps x 12 RHS = 114 x 12 x 0.121 us = 0.166 ms. The integration with the
+//! end states only (`propagate_stm_ends`, what the corrector's Newton iterations use) costs
+//! 0.191 ms (1.15x, within the 1.5x asked); with dense output 0.271 ms (1.63x): its 3 dense
+//! stages a step are 3/12 more RHS (1.25x), and the dense coefficients (4 rows of 12 terms
+//! over 42 components a step, stored) the rest. The RHS is A Phi without A's zero blocks
+//! (`integrate::second_order_jacobian_times`, bit for bit the full product, signed zeros
+//! included); with the full 6x6 product it was 0.28 us under a load of 10.
 #[path = "../tests/common/mod.rs"]
 mod common;
 

@@ -3,26 +3,25 @@
 //! `cargo bench --bench periodic`.
 //!
 //! Issue 17's item "fixed-period halo correction + monodromy + Floquet modes" (stable L2
-//! halo, 5-digit guess, T = 9.504 d), measured 2026-12-15 on the shared 2-core machine under
-//! a load average of 9-10 (figures about 2x a quiet machine's). Medians:
+//! halo, 5-digit guess, T = 9.504 d), measured 2026-12-15 17:10 UTC on the 2-core machine,
+//! quiet (load average 1.7, nothing else running). Medians:
 //!
 //! | stage | time |
 //! |---|---|
-//! | whole item | 2.24 ms |
-//! | Newton iterations: 3 + the converged check = 4 half periods with STM, end states only | 1.17 ms |
-//! | the orbit: one full period with STM, dense (monodromy, closure, extents) | 0.73 ms |
-//! | Floquet modes: eigen-decomposition, Jordan pair, modes (period reused) | 0.04 ms |
+//! | whole item (target <= 0.9 ms) | 0.711 ms |
+//! | Newton iterations: 3 + the converged check = 4 half periods with STM, end states only | 0.356 ms |
+//! | the orbit: one full period with STM, dense (monodromy, closure, extents) | 0.262 ms |
+//! | Floquet modes: eigen-decomposition, Jordan pair, modes (period reused) | 0.016 ms |
 //!
-//! Before this change the same item integrated 4 dense half periods (1.51 ms, the bench
-//! "fixed-period halo correction from a 5-digit guess") and the full period twice (the orbit
-//! and again inside the Floquet modes): about 3.0 ms under the same load. In one process
-//! (200 repetitions in a script, same load, old and new binary in turn): 2.5-3.0 ms before,
-//! 1.73-1.78 ms after (-35 %); at issue 17's 1.4 ms on a quiet machine that is ~0.9 ms.
-//! The two savings, both bit-identical: the corrector's Newton iterations skip the 3
+//! The rest (~0.08 ms) is the orbit's record (extents, Jacobi constant, labels). The same
+//! item was 0.915 ms on the quiet machine before the structured variational product (A Phi
+//! without A's zero blocks, bit for bit the full product: `integrate::second_order_jacobian_times`,
+//! the 42-state RHS 2x cheaper), 1.4 ms in the issue, ~2.5-3.0 ms under load before the
+//! earlier savings (both bit-identical): the corrector's Newton iterations skip the 3
 //! dense-output stages of each step (they need only x(T/2) and Phi(T/2)), and the Floquet
 //! modes take the orbit's own one-period propagation instead of integrating it again (so the
-//! "monodromy" bench below now measures that reuse: 17 us). The rest is the integrator
-//! (`benches/core.rs`); the eigen-decomposition and the modes are 2 % of it.
+//! "monodromy" bench below measures that reuse). The rest is the integrator
+//! (`benches/core.rs`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
