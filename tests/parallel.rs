@@ -109,3 +109,50 @@ fn the_calling_threads_budget_stops_parallel_work() {
     let enough = Budget { max_operations: Some(100_000), ..Budget::default() };
     assert!(stopped(&enough).is_ok());
 }
+
+#[test]
+fn a_plan_applied_to_many_deputies_is_each_apply_bit_for_bit() {
+    // The Table 1 chief and deputy, the B&S planar non-drifting target; the plan flown by its
+    // own deputy (given as its modal constants) and by five dispersed deputies (LVLH states,
+    // 10 m and 1 cm/s apart), in a 1-thread and a 4-thread pool.
+    let code = "let k = kepler(#{ a: 8600.0, e: 0.2, i: deg(25.0), argp: deg(270.001), f: deg(90.0) }); \
+        let m = k.modes(\"spherical\"); let T = k.period; \
+        let c0 = m.constants(k.deputy(#{ de: 0.0002, di: deg(0.02), df: deg(0.003) })); \
+        let plan = m.plan_impulsive(c0, [0.0, 0.0, 0.0, 0.0, 3.61, 0.0], #{ from: 0.0, to: 2.0 * T, points: 40 }); \
+        let x0 = m.state(c0, 0.0); \
+        let deputies = [c0]; \
+        for i in 0..5 { let d = x0; d[i] += if i < 3 { 0.01 } else { 1e-5 }; deputies.push(d); } \
+        let o = #{ to: 3.0 * T, points: 30 }; \
+        let all = plan.apply_all(k, deputies, o); \
+        let one = plan.apply(k, o); \
+        let out = [one.position_residual, one.max_position_error]; \
+        for x in one.nonlinear { for v in x { out.push(v); } } \
+        for a in all { out.push(a.position_residual); out.push(a.max_position_error); \
+          for x in a.nonlinear { for v in x { out.push(v); } } \
+          for x in a.linear { for v in x { out.push(v); } } } \
+        out";
+    let run = || -> Vec<f64> {
+        let engine = relmo::script::Relmo::new(relmo::script::Settings::default());
+        let v = engine.eval("<t>", &mut rhai::Scope::new(), code).unwrap_or_else(|e| panic!("{e}"));
+        v.into_array().unwrap().into_iter().map(|x| x.as_float().unwrap()).collect()
+    };
+    same_bits("apply_all", run);
+    let v = run();
+    // The plan's own deputy through apply_all: apply's numbers, bit for bit.
+    let per = 2 + 30 * 6;
+    let own = &v[per..2 * per];
+    for (k, (a, b)) in v[..per].iter().zip(own).enumerate() {
+        assert_eq!(a.to_bits(), b.to_bits(), "value {k}: apply {a:e}, apply_all {b:e}");
+    }
+    // Dispersed deputies end elsewhere, but near: 1 cm/s over three orbits is tens of meters.
+    let stride = per + 30 * 6;
+    for d in 1..6 {
+        let start = per + d * stride;
+        let miss = v[start + 1];
+        assert!(miss.is_finite() && miss < 1.0, "deputy {d}: max |x_nonlinear - x_linear| {miss}");
+        let end_own = &v[per + 2 + 29 * 6..per + 2 + 29 * 6 + 3];
+        let end_d = &v[start + 2 + 29 * 6..start + 2 + 29 * 6 + 3];
+        let dist = (0..3).map(|i| (end_own[i] - end_d[i]).powi(2)).sum::<f64>().sqrt();
+        assert!(dist > 1e-3 && dist < 100.0, "deputy {d} ends {dist} km from the plan's own");
+    }
+}

@@ -6,7 +6,7 @@ use super::checks::fmt_num;
 use super::convert::{finite, floats, vector, Vector};
 use super::errors::{runtime_error, IntoScript, RhaiResult};
 use super::finite::{finite_components, near_epoch};
-use super::modes::{six, BuiltFor, Modes};
+use super::modes::{six, BuiltFor, ModalConstants, Modes};
 use super::options::{Options, POINTS};
 use super::session::Session;
 use crate::astro::control::grid;
@@ -17,7 +17,7 @@ use crate::astro::dynamics::cr3bp::Cr3bpModel;
 use crate::astro::dynamics::relative::{LvlhTruth, TRUTH_TOLERANCE as TRUTH_TOL};
 use crate::astro::integrate::{propagate, Options as IntegrationOptions};
 use crate::astro::kepler::chief::KeplerChief;
-use crate::astro::Vec6;
+use crate::astro::{linalg, Vec6};
 use crate::export::{self, Units};
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::fmt;
@@ -313,6 +313,12 @@ Options: from (default the epoch), to (default last burn + one period), points (
 #{ times, linear, nonlinear, residual (final nonlinear - linear), position_residual, \
 velocity_residual, max_position_error }.";
 
+const APPLY_ALL_DOC: &str = "\
+Apply the same burns to many deputies, on all cores (`--threads`): each of `deputies` is an \
+LVLH state at `from` (a Vec) or modal constants, flown from there as `apply` flies c0. Options \
+as `apply`. Returns an array of `apply`'s maps, one per deputy, in order (the same numbers as \
+one `apply` each).";
+
 const APPLY_CR3BP_DOC: &str = "\
 Apply the burns in the nonlinear CR3BP about a target whose rotating-frame state at `from` is \
 `target`.
@@ -576,6 +582,37 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
             let model = LvlhTruth::new(chief.gravity, x0, from, to, opts).script()?;
             let applied = p.plan().apply(modes, &model, from, to, &times).script()?;
             Ok(applied_map(&applied))
+        }
+    );
+    reg!(
+        engine,
+        "apply_all",
+        ["plan: ManeuverPlan", "chief: Kepler", "deputies: array", "options: Map", "array"],
+        APPLY_ALL_DOC,
+        |p: &mut ManeuverPlan, chief: KeplerChief, deputies: Array, map: Map| {
+            p.require_kepler(&chief)?;
+            let (from, to, times) = apply_span(p, &map, &[])?;
+            let modes = p.modes.inner.as_ref();
+            let psi_from = modes.psi(from).script()?;
+            let starts = deputies
+                .iter()
+                .enumerate()
+                .map(|(i, d)| {
+                    let what = format!("deputies[{i}]");
+                    match d.clone().try_cast::<ModalConstants>() {
+                        Some(c) => Ok(c.c),
+                        None => {
+                            let x = six(d, &what)?;
+                            linalg::solve(&psi_from, &x, "Psi(from)").script()
+                        }
+                    }
+                })
+                .collect::<RhaiResult<Vec<Vec6>>>()?;
+            let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
+            let x0 = chief.state_at(from).script()?;
+            let model = LvlhTruth::new(chief.gravity, x0, from, to, opts).script()?;
+            let applied = p.plan().apply_many(modes, &model, &starts, from, to, &times).script()?;
+            Ok(applied.iter().map(|a| Dynamic::from(applied_map(a))).collect::<Array>())
         }
     );
     reg!(

@@ -142,6 +142,24 @@ impl ManeuverPlan {
         F: FundamentalSolutions + ?Sized,
         N: NonlinearRelative + ?Sized,
     {
+        self.apply_from(modes, model, &self.c0, t_start, t_end, times)
+    }
+
+    /// [`ManeuverPlan::apply`] to another deputy: the same burns from the constants `c_start`
+    /// (a dispersed deputy, say) instead of the plan's c0, in both models.
+    pub fn apply_from<F, N>(
+        &self,
+        modes: &F,
+        model: &N,
+        c_start: &Vec6,
+        t_start: f64,
+        t_end: f64,
+        times: &[f64],
+    ) -> Result<Applied>
+    where
+        F: FundamentalSolutions + ?Sized,
+        N: NonlinearRelative + ?Sized,
+    {
         if t_end.is_nan() || t_start.is_nan() || t_end <= t_start {
             return Err(Error::invalid("apply", format!("t_end = {t_end} <= t_start = {t_start}")));
         }
@@ -155,9 +173,14 @@ impl ManeuverPlan {
         {
             return Err(Error::invalid("apply", "sample times must be sorted inside the span"));
         }
-        let linear = self.linear(modes, times)?;
-        // Before any burn at t_start: c0 (constants_at includes a burn at t_start).
-        let mut x = modes.psi(t_start)? * self.c0;
+        // The burns' change of c is the same from any start: c(t) - c0 + c_start.
+        let shift = c_start - self.c0;
+        let linear = times
+            .iter()
+            .map(|&t| Ok(Sample { t, x: modes.psi(t)? * (self.constants_at(t) + shift) }))
+            .collect::<Result<Vec<_>>>()?;
+        // Before any burn at t_start: c_start (constants_at includes a burn at t_start).
+        let mut x = modes.psi(t_start)? * c_start;
         let mut t = t_start;
         let mut nonlinear = Vec::with_capacity(times.len());
         let mut next_sample = 0;
@@ -183,7 +206,7 @@ impl ManeuverPlan {
         }
         // Samples exactly at t_end.
         nonlinear.extend(times[next_sample..].iter().map(|&t| Sample { t, x }));
-        let x_lin_end = modes.psi(t_end)? * self.final_constants();
+        let x_lin_end = modes.psi(t_end)? * (self.final_constants() + shift);
         let residual = x - x_lin_end;
         let max_position_error = linear
             .iter()
@@ -191,6 +214,31 @@ impl ManeuverPlan {
             .map(|(a, b)| (a.x - b.x).fixed_rows::<3>(0).norm())
             .fold(residual.fixed_rows::<3>(0).norm(), f64::max);
         Ok(Applied { linear, nonlinear, residual, max_position_error })
+    }
+}
+
+impl ManeuverPlan {
+    /// [`ManeuverPlan::apply_from`] for each of `starts`, on all cores (each deputy as alone,
+    /// so the results are those of one thread, bit for bit); the first error in order.
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply_many<F, N>(
+        &self,
+        modes: &F,
+        model: &N,
+        starts: &[Vec6],
+        t_start: f64,
+        t_end: f64,
+        times: &[f64],
+    ) -> Result<Vec<Applied>>
+    where
+        F: FundamentalSolutions + ?Sized,
+        N: NonlinearRelative + Sync + ?Sized,
+    {
+        crate::astro::interrupt::par_map(starts, |c| {
+            self.apply_from(modes, model, c, t_start, t_end, times)
+        })?
+        .into_iter()
+        .collect()
     }
 }
 
