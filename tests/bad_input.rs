@@ -249,11 +249,12 @@ fn a_repl_session_goes_on_after_the_memory_limit() {
     assert!(lines.contains(&"true") && lines.contains(&"1000"), "{lines:?}");
 }
 
-/// One native call that runs for minutes: 1,000 orbits of a J2 chief and deputy in the
-/// nonlinear truth, a million samples.
+/// Native work that runs for ~20 s: 20 calls of ~1 s each (1,000 orbits of a J2 chief and
+/// deputy in the nonlinear truth, a million samples; the orbits are capped at 1,000), so a
+/// signal or limit at any moment lands in native work.
 const LONG_NATIVE_CALL: &str =
     "let ch = kepler(#{ a: 7000.0, e: 0.01, i: deg(50), f: 0.3, j2: true });\n\
-    ch.osculating(ch.deputy(#{ di: 1e-4 }), #{ orbits: 1000, points: 1000000, model: \"truth\" })";
+    for k in 0..20 { ch.osculating(ch.deputy(#{ di: 1e-4 }), #{ orbits: 1000, points: 1000000, model: \"truth\" }); }";
 
 #[test]
 fn native_work_stops_at_the_time_limit_and_the_operation_budget() {

@@ -259,12 +259,14 @@ fn an_import_stays_in_force_for_later_lines() {
 #[test]
 fn ctrl_c_stops_a_long_family_build_and_returns_to_the_prompt() {
     let Some(mut t) = Terminal::start("pty-interrupt") else { return };
-    // Many vertical Lyapunov families (about 2 s each, a distinct member limit each, so none
-    // comes from the cache): the work is native continuation nearly all the time.
+    // Many Sun-Earth vertical Lyapunov families (about 8 s each, a distinct member limit each,
+    // so none comes from the cache; the progress line needs one build longer than a second,
+    // and the Earth-Moon family now takes 0.8 s): the work is native continuation nearly all
+    // the time.
     // The line is longer than the terminal is wide: wait until the editor has shown all of it
     // (it redraws a wrapped line) before pressing Enter, so that the key is not lost.
     t.send(
-        "let em = cr3bp(\"earth-moon\"); for k in 0..200 { em.family(\"vertical\", \
+        "let se = cr3bp(\"sun-earth\"); for k in 0..200 { se.family(\"vertical\", \
          #{ l: 1, max_members: 5000 - k }); }",
     );
     t.expect("5000 - k }); }", 20.0);
