@@ -251,6 +251,17 @@ fn applied_map(a: &Applied) -> Map {
     m
 }
 
+/// The nonlinear LVLH truth about `chief` over [from, to], in which plans are applied.
+fn kepler_truth(
+    chief: &KeplerChief,
+    from: f64,
+    to: f64,
+) -> RhaiResult<LvlhTruth<crate::astro::dynamics::gravity::Gravity>> {
+    let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
+    let x0 = chief.state_at(from).script()?;
+    LvlhTruth::new(chief.gravity, x0, from, to, opts).script()
+}
+
 /// `#{ from, to, points }` of `apply`, defaulting to [epoch, last burn + one period], 400.
 fn apply_span(p: &ManeuverPlan, map: &Map, extra: &[&str]) -> RhaiResult<(f64, f64, Vec<f64>)> {
     let mut known = vec!["from", "to", "points"];
@@ -576,11 +587,9 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
         |p: &mut ManeuverPlan, chief: KeplerChief, map: Map| {
             p.require_kepler(&chief)?;
             let (from, to, times) = apply_span(p, &map, &[])?;
-            let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
-            let x0 = chief.state_at(from).script()?;
-            let modes = p.modes.inner.as_ref();
-            let model = LvlhTruth::new(chief.gravity, x0, from, to, opts).script()?;
-            let applied = p.plan().apply(modes, &model, from, to, &times).script()?;
+            let model = kepler_truth(&chief, from, to)?;
+            let applied =
+                p.plan().apply(p.modes.inner.as_ref(), &model, from, to, &times).script()?;
             Ok(applied_map(&applied))
         }
     );
@@ -608,9 +617,7 @@ fn register_plan(engine: &mut Engine, session: &Rc<Session>) {
                     }
                 })
                 .collect::<RhaiResult<Vec<Vec6>>>()?;
-            let opts = IntegrationOptions::with_tol(TRUTH_TOL, TRUTH_TOL);
-            let x0 = chief.state_at(from).script()?;
-            let model = LvlhTruth::new(chief.gravity, x0, from, to, opts).script()?;
+            let model = kepler_truth(&chief, from, to)?;
             let applied = p.plan().apply_many(modes, &model, &starts, from, to, &times).script()?;
             Ok(applied.iter().map(|a| Dynamic::from(applied_map(a))).collect::<Array>())
         }

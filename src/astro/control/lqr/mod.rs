@@ -325,6 +325,78 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
     Ok(sol)
 }
 
+/// A continuous closed loop, sampled, with its accumulated cost terms.
+struct ClosedLoop {
+    times: Vec<f64>,
+    dc: Vec<Vec6>,
+    u: Vec<Vec3>,
+    /// The loop state at tf (dc, or the inverse sweep's costate w).
+    z_final: Vec6,
+    state_cost: f64,
+    control_cost: f64,
+    delta_v: f64,
+}
+
+/// Integrate a sweep's closed loop from the loop state z0 (dc itself, or the inverse sweep's
+/// costate w) with `law(t, z) = (z', dc, u)`, accumulating 1/2 dc'Qdc, 1/2 u'Ru and |u|, and
+/// sample it on `samples` times. `failure` holds an error met inside `law`.
+fn simulate_closed_loop(
+    z0: &Vec6,
+    t0: f64,
+    tf: f64,
+    samples: usize,
+    weights: &LqrWeights,
+    failure: &RefCell<Option<Error>>,
+    law: impl Fn(f64, &Vec6) -> Option<(Vec6, Vec6, Vec3)>,
+) -> Result<ClosedLoop> {
+    let mut y0 = Vec9::zeros();
+    y0.fixed_rows_mut::<6>(0).copy_from(z0);
+    let scale = z0.norm().max(1e-300);
+    let closed = solve(
+        |t, y: &Vec9, dy: &mut Vec9| {
+            let z: Vec6 = y.fixed_rows::<6>(0).into_owned();
+            match law(t, &z) {
+                Some((rate, dc, u)) => {
+                    dy.fixed_rows_mut::<6>(0).copy_from(&rate);
+                    dy[6] = 0.5 * dc.dot(&(weights.q * dc));
+                    dy[7] = 0.5 * u.dot(&(weights.r * u));
+                    dy[8] = u.norm();
+                }
+                None => dy.fill(f64::NAN),
+            }
+        },
+        t0,
+        y0,
+        tf,
+        &Options::with_tol(1e-11, 1e-13 * scale),
+    );
+    if let Some(e) = failure.borrow_mut().take() {
+        return Err(e);
+    }
+    let closed = closed?;
+    let times = super::grid(t0, tf, samples)?;
+    let mut dcs = Vec::with_capacity(samples);
+    let mut us = Vec::with_capacity(samples);
+    for &t in &times {
+        let z: Vec6 = closed.state_at(t)?.fixed_rows::<6>(0).into_owned();
+        let (_, dc, u) = law(t, &z).ok_or_else(|| {
+            failure.borrow_mut().take().unwrap_or_else(|| Error::invalid("LQR", "no control"))
+        })?;
+        dcs.push(dc);
+        us.push(u);
+    }
+    let yf = closed.final_state();
+    Ok(ClosedLoop {
+        times,
+        dc: dcs,
+        u: us,
+        z_final: yf.fixed_rows::<6>(0).into_owned(),
+        state_cost: yf[6],
+        control_cost: yf[7],
+        delta_v: yf[8],
+    })
+}
+
 /// The Riccati equation for K (module doc), with unit-scaled weights.
 fn lqr_gain<F: FundamentalSolutions + ?Sized>(
     modes: &F,
@@ -383,58 +455,22 @@ fn lqr_gain<F: FundamentalSolutions + ?Sized>(
         let (b, k) = (b_at(t)?, k_at(t)?);
         Some((b, -(r_inv * b.transpose() * k * dc)))
     };
-    let mut y0 = Vec9::zeros();
-    y0.fixed_rows_mut::<6>(0).copy_from(&dc0);
-    let scale = dc0.norm().max(1e-300);
-    let closed = solve(
-        |t, y: &Vec9, dy: &mut Vec9| {
-            let dc: Vec6 = y.fixed_rows::<6>(0).into_owned();
-            match control(t, &dc) {
-                Some((b, u)) => {
-                    dy.fixed_rows_mut::<6>(0).copy_from(&(b * u));
-                    dy[6] = 0.5 * dc.dot(&(weights.q * dc));
-                    dy[7] = 0.5 * u.dot(&(weights.r * u));
-                    dy[8] = u.norm();
-                }
-                None => dy.fill(f64::NAN),
-            }
-        },
-        t0,
-        y0,
-        tf,
-        &Options::with_tol(1e-11, 1e-13 * scale),
-    );
-    if let Some(e) = failure.borrow_mut().take() {
-        return Err(e);
-    }
-    let closed = closed?;
-    let times = super::grid(t0, tf, samples)?;
-    let mut dcs = Vec::with_capacity(samples);
-    let mut us = Vec::with_capacity(samples);
-    for &t in &times {
-        let y = closed.state_at(t)?;
-        let dc: Vec6 = y.fixed_rows::<6>(0).into_owned();
-        let u = control(t, &dc).map(|(_, u)| u);
-        if let Some(e) = failure.borrow_mut().take() {
-            return Err(e);
-        }
-        dcs.push(dc);
-        us.push(u.unwrap_or_else(Vec3::zeros));
-    }
-    let yf = closed.final_state();
-    let dcf: Vec6 = yf.fixed_rows::<6>(0).into_owned();
+    let closed = simulate_closed_loop(&dc0, t0, tf, samples, weights, &failure, |t, dc| {
+        control(t, dc).map(|(b, u)| (b * u, *dc, u))
+    })?;
+    let dcf = closed.z_final;
     let k0 = Mat6::from_column_slice(riccati.final_state().as_slice());
     let k0 = (k0 + k0.transpose()) * 0.5;
     Ok(LqrSolution {
-        times,
-        dc: dcs,
-        u: us,
+        times: closed.times,
+        dc: closed.dc,
+        u: closed.u,
         k0,
         terminal_cost: 0.5 * dcf.dot(&(weights.s * dcf)),
-        state_cost: yf[6],
-        control_cost: yf[7],
+        state_cost: closed.state_cost,
+        control_cost: closed.control_cost,
         predicted_cost: 0.5 * dc0.dot(&(k0 * dc0)),
-        delta_v: yf[8],
+        delta_v: closed.delta_v,
         hold: None,
         note: None,
         riccati: Riccati::Gain(riccati),
@@ -503,10 +539,6 @@ fn lqr_inverse<F: FundamentalSolutions + ?Sized>(
     let p0 = p_at(t0)?;
     let dc0 = c0 - c_ref;
     let w0 = crate::astro::linalg::solve(&p0, &dc0, "inverse Riccati solution P(t0)")?;
-    // State: w, then the accumulated 1/2 dc'Qdc, 1/2 u'Ru and |u|.
-    let mut y0 = Vec9::zeros();
-    y0.fixed_rows_mut::<6>(0).copy_from(&w0);
-    let wscale = w0.norm().max(1e-300);
     let loop_at = |t: f64, w: &Vec6| -> Option<(Vec6, Vec3)> {
         let b = b_at(t)?;
         let p = match p_at(t) {
@@ -518,54 +550,22 @@ fn lqr_inverse<F: FundamentalSolutions + ?Sized>(
         };
         Some((p * w, -(r_inv * b.transpose() * w)))
     };
-    let closed = solve(
-        |t, y: &Vec9, dy: &mut Vec9| {
-            let w: Vec6 = y.fixed_rows::<6>(0).into_owned();
-            match loop_at(t, &w) {
-                Some((dc, u)) => {
-                    dy.fixed_rows_mut::<6>(0).copy_from(&(-(weights.q * dc)));
-                    dy[6] = 0.5 * dc.dot(&(weights.q * dc));
-                    dy[7] = 0.5 * u.dot(&(weights.r * u));
-                    dy[8] = u.norm();
-                }
-                None => dy.fill(f64::NAN),
-            }
-        },
-        t0,
-        y0,
-        tf,
-        &Options::with_tol(1e-11, 1e-13 * wscale),
-    );
-    if let Some(e) = failure.borrow_mut().take() {
-        return Err(e);
-    }
-    let closed = closed?;
-    let times = super::grid(t0, tf, samples)?;
-    let mut dcs = Vec::with_capacity(samples);
-    let mut us = Vec::with_capacity(samples);
-    for &t in &times {
-        let w: Vec6 = closed.state_at(t)?.fixed_rows::<6>(0).into_owned();
-        let (dc, u) = loop_at(t, &w).ok_or_else(|| {
-            failure.borrow_mut().take().unwrap_or_else(|| Error::invalid("LQR", "no control"))
-        })?;
-        dcs.push(dc);
-        us.push(u);
-    }
-    let yf = closed.final_state();
-    let wf: Vec6 = yf.fixed_rows::<6>(0).into_owned();
-    let dcf = p_at(tf)? * wf;
+    let closed = simulate_closed_loop(&w0, t0, tf, samples, weights, &failure, |t, w| {
+        loop_at(t, w).map(|(dc, u)| (-(weights.q * dc), dc, u))
+    })?;
+    let dcf = p_at(tf)? * closed.z_final;
     let k0 = crate::astro::linalg::inverse(&p0, "inverse Riccati solution P(t0)")?;
     let k0 = (k0 + k0.transpose()) * 0.5;
     Ok(LqrSolution {
-        times,
-        dc: dcs,
-        u: us,
+        times: closed.times,
+        dc: closed.dc,
+        u: closed.u,
         k0,
         terminal_cost: 0.5 * dcf.dot(&(weights.s * dcf)),
-        state_cost: yf[6],
-        control_cost: yf[7],
+        state_cost: closed.state_cost,
+        control_cost: closed.control_cost,
         predicted_cost: 0.5 * dc0.dot(&w0),
-        delta_v: yf[8],
+        delta_v: closed.delta_v,
         hold: None,
         note: None,
         riccati: Riccati::Inverse(riccati),
