@@ -15,9 +15,22 @@ fn clamp(x, lo, hi) {
 
 /// n evenly spaced numbers from a to b inclusive (like numpy.linspace).
 fn linspace(a, b, n) {
-    if n < 2 { return [a * 1.0]; }
+    let a = a.to_float();
+    let b = b.to_float();
+    if !is_finite(a) || !is_finite(b) {
+        throw `linspace: needs finite ends, got ${a} and ${b}`;
+    }
+    if n < 2 { return [a]; }
     let out = [];
     let step = (b - a) / (n - 1).to_float();
-    for k in 0..n { out.push(a + step * k.to_float()); }
+    if is_finite(step) {
+        for k in 0..n { out.push(a + step * k.to_float()); }
+    } else {
+        // b - a overflows (ends near +-1.8e308 of opposite signs): weigh the ends instead.
+        for k in 0..n {
+            let t = k.to_float() / (n - 1).to_float();
+            out.push(a * (1.0 - t) + b * t);
+        }
+    }
     out
 }

@@ -654,6 +654,31 @@ fn insert_stability_boundaries(
     Ok(())
 }
 
+/// A Lyapunov family (planar or vertical) grown from its first corrected orbit near L`l` in
+/// `direction`, every member kept until a surface or `stop`, its start the libration point.
+#[allow(clippy::too_many_arguments)]
+fn from_libration_point(
+    model: Cr3bpModel,
+    fk: FamilyKind,
+    l: usize,
+    start: Correction,
+    direction: Unknowns,
+    scale: &dyn Fn(&Unknowns) -> Unknowns,
+    stop: &dyn Fn(&Correction) -> Option<FamilyEnd>,
+    opts: &FamilyOptions,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Family> {
+    let total = opts.continuation.max_members;
+    let grown = grow(&model, fk, &start, direction, scale, stop, Inside::Ends, opts, &mut |n| {
+        progress(n, total)
+    })?;
+    let first = member_of(&model, fk, &start)?;
+    let mut corr = vec![(start, first)];
+    corr.extend(grown.members);
+    let st = FamilyStart::LibrationPoint { amplitude: corr[0].1.amplitude };
+    assemble(model, fk, l, corr, scale, opts, st, grown.end)
+}
+
 /// Assemble a family: stability boundaries, arclength, continuity order of the stability
 /// indices, at least two members.
 #[allow(clippy::too_many_arguments)] // a family's parts
@@ -882,7 +907,7 @@ impl Family {
         model: Cr3bpModel,
         l: usize,
         opts: &FamilyOptions,
-        mut progress: impl FnMut(usize, usize),
+        progress: impl FnMut(usize, usize),
     ) -> Result<Family> {
         check_l(l)?;
         let cr = model.dynamics;
@@ -891,23 +916,9 @@ impl Family {
         let co = scaled_corrector(opts, &p.scale(&Unknowns::zeros()));
         let ax = 0.005 * p.gamma;
         let start = lyapunov_seed(&cr, l, ax, &co)?;
-        let total = opts.continuation.max_members;
-        let grown = grow(
-            &model,
-            FamilyKind::PlanarLyapunov,
-            &start,
-            Unknowns::new(Collinear::toward_p2(l), 0.0, 0.0, 0.0),
-            &scale,
-            &|_| None,
-            Inside::Ends,
-            opts,
-            &mut |n| progress(n, total),
-        )?;
-        let mut corr =
-            vec![(start.clone(), member_of(&model, FamilyKind::PlanarLyapunov, &start)?)];
-        corr.extend(grown.members);
-        let st = FamilyStart::LibrationPoint { amplitude: corr[0].1.amplitude };
-        assemble(model, FamilyKind::PlanarLyapunov, l, corr, &scale, opts, st, grown.end)
+        let toward_p2 = Unknowns::new(Collinear::toward_p2(l), 0.0, 0.0, 0.0);
+        let kind = FamilyKind::PlanarLyapunov;
+        from_libration_point(model, kind, l, start, toward_p2, &scale, &|_| None, opts, progress)
     }
 
     /// The vertical Lyapunov (figure-eight) family about L`l` (1, 2 or 3) from the linear
@@ -918,7 +929,7 @@ impl Family {
         model: Cr3bpModel,
         l: usize,
         opts: &FamilyOptions,
-        mut progress: impl FnMut(usize, usize),
+        progress: impl FnMut(usize, usize),
     ) -> Result<Family> {
         check_l(l)?;
         let cr = model.dynamics;
@@ -928,23 +939,10 @@ impl Family {
         let co = scaled_corrector(opts, &scale(&Unknowns::zeros()));
         let u0 = p.linear_vertical(0.01 * p.gamma);
         let start = correct(&cr, u0, false, &Constraint::Z0(u0[1]), &co)?;
-        let total = opts.continuation.max_members;
-        let grown = grow(
-            &model,
-            FamilyKind::VerticalLyapunov,
-            &start,
-            Unknowns::new(0.0, 1.0, 0.0, 0.0),
-            &scale,
-            &|c| (c.u[1] <= 0.0).then_some(FamilyEnd::ReturnedToPlane),
-            Inside::Ends,
-            opts,
-            &mut |n| progress(n, total),
-        )?;
-        let mut corr =
-            vec![(start.clone(), member_of(&model, FamilyKind::VerticalLyapunov, &start)?)];
-        corr.extend(grown.members);
-        let st = FamilyStart::LibrationPoint { amplitude: corr[0].1.amplitude };
-        assemble(model, FamilyKind::VerticalLyapunov, l, corr, &scale, opts, st, grown.end)
+        let up = Unknowns::new(0.0, 1.0, 0.0, 0.0);
+        let returned = |c: &Correction| (c.u[1] <= 0.0).then_some(FamilyEnd::ReturnedToPlane);
+        let kind = FamilyKind::VerticalLyapunov;
+        from_libration_point(model, kind, l, start, up, &scale, &returned, opts, progress)
     }
 
     /// The DRO family from a small retrograde circular orbit about P2 (radius 0.1 of the Hill
