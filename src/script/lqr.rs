@@ -117,7 +117,7 @@ Units (J = 1/2 dc(tf)' S dc(tf) + 1/2 int dc' Q dc + u' R u dt is a number; dc i
 km/s^2, t in s; LU, TU in the CR3BP): s in 1/km^2, q in 1/(km^2 s), r in s^3/km^2. Only their \
 ratios matter, and any positive weights within 1e-12..1e12 of each other solve: a large s / r \
 (hard terminal constraint) by the inverse Riccati sweep; a closed loop too fast for any sweep \
-(sqrt(|B_c R^-1 B_c'| |Q|) (to - from) > 1e5, e.g. q = r = 1 in these units) as the \
+(sqrt(lambda_max(B_c R^-1 B_c' Q)) (to - from) > 1e5, e.g. q = r = 1 in these units) as the \
 sampled-data LQR with a hold of ~1/1000 orbit, said on stderr and in `note` and `hold`.";
 
 /// Register `lqr` and the `LqrResult` type.

@@ -21,20 +21,20 @@
 //! P' = -M + P Q P, P(tf) = S^-1 (no transient), and the closed loop in the costate
 //! w = K dc = P^-1 dc: w' = -Q P w, dc = P w, u = -R^-1 B_c^T w (the sweep method; no gain
 //! K appears, so the closed loop is not stiff either). The choice is [`INVERSE_SWEEP_STIFFNESS`].
-//! A large Q with a cheap control stays stiff in both forms (closed-loop rate sqrt(|M| |Q|)):
-//! such a failure names the Riccati solve, the weights and that rate.
 //!
 //! The optimal cost from (t0, dc0) is 1/2 dc0^T K(t0) dc0; the closed-loop simulation
 //! accumulates the three cost terms separately, and their sum matches that prediction to the
 //! integration tolerance (`tests/control.rs`).
 //!
 //! # Fast closed loops: the sampled-data LQR
-//! A large Q with a cheap control stays stiff in both forms: the closed-loop rate
-//! sqrt(|M| |Q|) times tf - t0 above [`STIFF_RATE`] (with u in km/s^2, q = r = 1 is already
-//! 2e7 for a LEO chief). Those weights, an explicit `hold`, and any weights whose continuous
-//! sweeps fail are solved as the sampled-data LQR of [`sampled`]: exact for controls held
-//! over intervals of h (default ~1000 per orbit), costing at least the continuous optimum
-//! and tending to it as h -> 0. The solution says so ([`LqrSolution::hold`], `note`).
+//! A large Q with a cheap control stays stiff in both forms: the closed-loop rate of the
+//! directions B_c moves directly, sqrt(lambda_max(M Q)), times tf - t0 above [`STIFF_RATE`]
+//! (with u in km/s^2, q = r = 1 is ~1.5e9 for the Table 1 chief over two orbits). Those
+//! weights, an explicit `hold`, and any weights whose continuous sweeps fail are solved as the
+//! sampled-data LQR of [`sampled`]: exact for controls held over intervals of h (default ~1000
+//! per orbit), costing at least the continuous optimum and tending to it as h -> 0. The
+//! solution says so ([`LqrSolution::hold`], `note`, which names the Riccati solve, the
+//! weights and the rate).
 
 mod sampled;
 
@@ -145,9 +145,9 @@ impl LqrSolution {
 /// from ~1e11 (the issue's `r: 1, s: 1e-3` and up).
 pub const INVERSE_SWEEP_STIFFNESS: f64 = 1e8;
 
-/// Closed-loop rate sqrt(|M| |Q|) times tf - t0 above which the sampled-data LQR is solved
-/// instead of the continuous one (module doc): the explicit sweeps would take more than
-/// ~3e4 steps of the closed loop's time scale (B&S's tracking example has ~3).
+/// Closed-loop rate sqrt(lambda_max(M Q)) times tf - t0 above which the sampled-data LQR is
+/// solved instead of the continuous one (module doc): the explicit sweeps would take more
+/// than ~3e4 steps of the closed loop's time scale (B&S's tracking example has ~3).
 pub const STIFF_RATE: f64 = 1e5;
 
 /// The weights as a short text for error messages.
@@ -264,7 +264,7 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
             holds,
             Some(format!(
                 "for the weights {} the continuous closed loop is too fast for a Riccati sweep \
-                 (B&S Eq. 55; rate sqrt(|M| |Q|) = {rate:.2e} /time unit over {span:.3e}: \
+                 (B&S Eq. 55; rate sqrt(lambda_max(M Q)) = {rate:.2e} /time unit over {span:.3e}: \
                  {:.1e} > {STIFF_RATE:.0e}); solved as the sampled-data LQR with a hold of \
                  {:.4e} (rate x hold = {:.1e}), whose cost is at least the continuous optimum; \
                  give `hold` to choose it",
@@ -306,9 +306,9 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
                 holds,
                 Some(format!(
                     "the Riccati solve (B&S Eq. 55) failed for the weights {} (|M| |S| (tf - t0) \
-                     = {stiffness:.1e}; closed-loop rate sqrt(|M| |Q|) = {rate:.1e} /time unit \
-                     over tf - t0 = {span:.3e}: {e}); solved as the sampled-data LQR with a \
-                     hold of {:.4e}, whose cost is at least the continuous optimum",
+                     = {stiffness:.1e}; closed-loop rate sqrt(lambda_max(M Q)) = {rate:.1e} \
+                     /time unit over tf - t0 = {span:.3e}: {e}); solved as the sampled-data \
+                     LQR with a hold of {:.4e}, whose cost is at least the continuous optimum",
                     describe(weights),
                     span / holds as f64
                 )),

@@ -2,9 +2,10 @@
 //! N equal intervals (a zero-order hold of h = (tf - t0) / N), solved exactly.
 //!
 //! When the continuous closed loop is fast next to the horizon (a cheap control or a heavy
-//! state weight: rate sqrt(|M| |Q|) times tf - t0 in the 1e5 and up), the Riccati equation
-//! of Eq. 55 is stiff in both of its forms and no explicit sweep reaches t0 in a useful
-//! number of steps; an implicit one (Radau IIA, tried) was not reliable beyond 1e-5 there.
+//! state weight: rate sqrt(lambda_max(M Q)) times tf - t0 in the 1e5 and up), the Riccati
+//! equation of Eq. 55 is stiff in both of its forms and no explicit sweep reaches t0 in a
+//! useful number of steps; an implicit one (Radau IIA, tried) was not reliable beyond 1e-5
+//! there.
 //! The held problem has no such limit. On an interval, with u constant and no plant matrix
 //! (Eq. 52), dc(t) = dc_k + G(t) u, G(t) = int_tk^t B_c, so the interval's cost is an exact
 //! quadratic form in (dc_k, u) with
