@@ -325,6 +325,15 @@ pub fn lqr<F: FundamentalSolutions + ?Sized>(
     Ok(sol)
 }
 
+/// `r`'s value, or None with its error kept in `failure` (the first one): a right-hand side
+/// cannot return an error, so the sweep reports it after the integrator returns.
+fn kept<T>(failure: &RefCell<Option<Error>>, r: Result<T>) -> Option<T> {
+    r.map_err(|e| {
+        failure.borrow_mut().get_or_insert(e);
+    })
+    .ok()
+}
+
 /// A continuous closed loop, sampled, with its accumulated cost terms.
 struct ClosedLoop {
     times: Vec<f64>,
@@ -409,15 +418,7 @@ fn lqr_gain<F: FundamentalSolutions + ?Sized>(
 ) -> Result<LqrSolution> {
     let r_inv = check_weights(weights)?;
     let failure: RefCell<Option<Error>> = RefCell::new(None);
-    let b_at = |t: f64| -> Option<super::Mat63> {
-        match control_matrix(modes, t) {
-            Ok(b) => Some(b),
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
-                None
-            }
-        }
-    };
+    let b_at = |t: f64| kept(&failure, control_matrix(modes, t));
     let ks = weights.s.norm().max(weights.q.norm() * (tf - t0)).max(1e-300);
     let opts = Options::with_tol(1e-11, 1e-13 * ks);
     let riccati = solve(
@@ -439,16 +440,8 @@ fn lqr_gain<F: FundamentalSolutions + ?Sized>(
     }
     let riccati = riccati?;
     let k_at = |t: f64| -> Option<Mat6> {
-        match riccati.state_at(t) {
-            Ok(k) => {
-                let k = Mat6::from_column_slice(k.as_slice());
-                Some((k + k.transpose()) * 0.5)
-            }
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
-                None
-            }
-        }
+        let k = Mat6::from_column_slice(kept(&failure, riccati.state_at(t))?.as_slice());
+        Some((k + k.transpose()) * 0.5)
     };
     let dc0 = c0 - c_ref;
     let control = |t: f64, dc: &Vec6| -> Option<(super::Mat63, Vec3)> {
@@ -491,15 +484,7 @@ fn lqr_inverse<F: FundamentalSolutions + ?Sized>(
 ) -> Result<LqrSolution> {
     let r_inv = check_weights(weights)?;
     let failure: RefCell<Option<Error>> = RefCell::new(None);
-    let b_at = |t: f64| -> Option<super::Mat63> {
-        match control_matrix(modes, t) {
-            Ok(b) => Some(b),
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
-                None
-            }
-        }
-    };
+    let b_at = |t: f64| kept(&failure, control_matrix(modes, t));
     let p_tf = crate::astro::linalg::inverse(&weights.s, "LQR terminal weight S")?;
     let mut m_norm: f64 = 0.0;
     for k in 0..=8 {
@@ -541,13 +526,7 @@ fn lqr_inverse<F: FundamentalSolutions + ?Sized>(
     let w0 = crate::astro::linalg::solve(&p0, &dc0, "inverse Riccati solution P(t0)")?;
     let loop_at = |t: f64, w: &Vec6| -> Option<(Vec6, Vec3)> {
         let b = b_at(t)?;
-        let p = match p_at(t) {
-            Ok(p) => p,
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
-                return None;
-            }
-        };
+        let p = kept(&failure, p_at(t))?;
         Some((p * w, -(r_inv * b.transpose() * w)))
     };
     let closed = simulate_closed_loop(&w0, t0, tf, samples, weights, &failure, |t, w| {
